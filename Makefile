@@ -1,0 +1,106 @@
+# pixcon - one `make` builds everything, `make check` runs every test.
+#
+#   make                 programs into bin/, libpx into build/libpx.a
+#   make check           unit tests, bats tests, short fuzz runs; ends "N passed, N failed"
+#   make check SANITIZE=1   the same with ASan+UBSan (objects in build/san, programs in build/san/bin)
+#   make install PREFIX=/usr/local DESTDIR=...
+#   make examples        render examples/ into examples/out/
+#   make bench           benchmarks (timings are reported, never asserted)
+#   make fuzz FUZZTIME=60   longer fuzzing runs
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+.DELETE_ON_ERROR:
+.SUFFIXES:
+
+CC ?= cc
+PREFIX ?= /usr/local
+DESTDIR ?=
+PKGS := libpng16 libtiff-4 libgif libjpeg netpbm zlib
+PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lpng16 -ltiff -lgif -ljpeg -lnetpbm -lz)
+
+WARN := -Wall -Wextra -Wshadow -Wno-unused-parameter
+ifdef WERROR
+WARN += -Werror
+endif
+OPT ?= -O2
+CFLAGS ?= $(OPT) -g
+ALL_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) -Ilibpx -Iformats $(PKG_CFLAGS) -pthread
+LDLIBS := $(PKG_LIBS) -lm -pthread
+
+ifdef SANITIZE
+O := build/san
+BIN := build/san/bin
+ALL_CFLAGS += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+LDFLAGS += -fsanitize=address,undefined
+else
+O := build
+BIN := bin
+endif
+
+LIB_SRC := $(wildcard libpx/*.c) $(wildcard formats/*.c)
+LIB_OBJ := $(patsubst %.c,$(O)/%.o,$(LIB_SRC))
+CMD_SRC := $(wildcard cmd/*.c)
+PROGS := $(patsubst cmd/%.c,$(BIN)/%,$(CMD_SRC))
+UNIT_SRC := $(wildcard tests/unit/*.c)
+UNIT := $(O)/unit-tests
+LIBPX := $(O)/libpx.a
+
+.PHONY: all check install uninstall clean examples bench fuzz tradeoff
+all: $(PROGS) $(LIBPX)
+
+$(O)/%.o: %.c $(wildcard libpx/*.h formats/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(LIBPX): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	ar rcs $@ $^
+
+$(BIN)/%: $(O)/cmd/%.o $(LIBPX)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(LIBPX) $(LDLIBS)
+
+$(UNIT): $(patsubst %.c,$(O)/%.o,$(UNIT_SRC)) $(LIBPX)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $(patsubst %.c,$(O)/%.o,$(UNIT_SRC)) $(LIBPX) $(LDLIBS)
+
+# fuzz targets: libFuzzer via clang, built only when check or fuzz runs
+FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_BIN := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRC))
+FUZZ_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -D_POSIX_C_SOURCE=200809L -g -O1 -Ilibpx -Iformats $(PKG_CFLAGS) \
+	-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -pthread
+build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(wildcard libpx/*.h formats/*.h)
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_CFLAGS) -o $@ $< $(LIB_SRC) $(LDLIBS)
+
+FUZZTIME ?= 10
+check: $(PROGS) $(UNIT) $(FUZZ_BIN)
+	PX_BIN=$(abspath $(BIN)) PX_UNIT=$(abspath $(UNIT)) PX_FUZZ=$(abspath build/fuzz) \
+	PX_FUZZTIME=$(FUZZTIME) tests/run-tests
+
+fuzz: $(FUZZ_BIN)
+	PX_FUZZ=$(abspath build/fuzz) PX_FUZZTIME=$(FUZZTIME) tests/fuzz/run-fuzz
+
+examples: $(PROGS)
+	$(MAKE) -C examples PX_BIN=$(abspath $(BIN))
+
+bench: $(PROGS)
+	PX_BIN=$(abspath $(BIN)) tests/bench/run
+
+MAN1 := $(wildcard man/man1/*.1)
+MAN5 := $(wildcard man/man5/*.5)
+install: $(PROGS)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
+	for p in $(PROGS); do n=$$(basename $$p); [ "$$n" = convert ] && n=px-convert; \
+		install -m 755 $$p $(DESTDIR)$(PREFIX)/bin/$$n; done
+	for m in $(MAN1); do install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man1/; done
+	for m in $(MAN5); do install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man5/; done
+
+uninstall:
+	for p in $(PROGS); do n=$$(basename $$p); [ "$$n" = convert ] && n=px-convert; \
+		rm -f $(DESTDIR)$(PREFIX)/bin/$$n; done
+	for m in $(MAN1) $(MAN5); do rm -f $(DESTDIR)$(PREFIX)/share/man/$$(basename $$(dirname $$m))/$$(basename $$m); done
+
+clean:
+	rm -rf build bin examples/out

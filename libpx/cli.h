@@ -1,0 +1,39 @@
+/*
+ * cli.h - what every pixcon program shares on its command line and exit.
+ *
+ *   px_cli_init(argc, argv, name)      remember the program name and command line
+ *   px_prog                             the program name, for messages
+ *   px_cmdline()                        the command line as one shell-quoted line
+ *   px_cli_common(arg, usage)          handle -h/--help and --version; 1 if handled
+ *   px_warn(fmt, ...)                  "prog: message" on stderr
+ *   px_die(status, fmt, ...)           the same, then exit(status)
+ *   px_die_err(err)                    print err (unless EPIPE) and exit with its status
+ *   px_parse_range(s, &first, &last)   "N", "N-M", "N-" or "-M" frame ranges
+ *   px_parse_int/px_parse_double       whole-string numbers with range checks
+ *   px_finish_stdout()                 flush stdout; report a write error (exit 2)
+ *
+ * Exit statuses: 0 ok, 1 bad input or usage, 2 system or I/O failure,
+ * 3 internal error. A closed downstream pipe (EPIPE) ends quietly with 0.
+ */
+#ifndef PX_CLI_H
+#define PX_CLI_H
+
+#include "error.h"
+
+#define PX_VERSION "0.1.0"
+
+extern const char *px_prog;
+
+void px_cli_init(int argc, char **argv, const char *name);
+const char *px_cmdline(void);
+int px_cli_common(const char *arg, const char *usage);
+void px_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+_Noreturn void px_die(int status, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+_Noreturn void px_die_err(const px_error *err);
+_Noreturn void px_usage(const char *usage);
+int px_parse_range(const char *s, int *first, int *last);
+int px_parse_int(const char *s, long lo, long hi, long *out);
+int px_parse_double(const char *s, double *out);
+void px_finish_stdout(void);
+
+#endif
