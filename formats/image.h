@@ -1,0 +1,60 @@
+/*
+ * image.h - 8/16-bit raster images in memory, and the codecs that read
+ * and write them (one file per format in formats/).
+ *
+ *   px_image_alloc(img, w, h, channels, maxval, err)  zeroed pixels
+ *   px_image_free(img)
+ *   px_image_read(path, img, err)        any supported format, found by content
+ *   px_image_write(path, fmt, img, opts, err)  write via a temporary name + rename
+ *   px_image_format_lookup(name)         "png" -> PX_IMG_PNG
+ *
+ * Pixels are interleaved, top row first, channels 1 (grey), 2 (grey+alpha),
+ * 3 (RGB) or 4 (RGBA); each sample 0..maxval with maxval 255 or 65535.
+ * Every reader bounds width*height*channels before allocating (at most
+ * PX_IMAGE_MAX_PIXELS pixels) and never aborts on corrupt input.
+ */
+#ifndef PX_IMAGE_H
+#define PX_IMAGE_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "error.h"
+
+#define PX_IMAGE_MAX_DIM 32768
+#define PX_IMAGE_MAX_PIXELS (1u << 27)
+
+enum px_image_format {
+	PX_IMG_NONE = 0, PX_IMG_RGB, PX_IMG_PNG, PX_IMG_PPM, PX_IMG_PAM, PX_IMG_BMP,
+	PX_IMG_JPEG, PX_IMG_TIFF, PX_IMG_GIF, PX_IMG_ILBM
+};
+
+typedef struct {
+	int w, h, channels;
+	unsigned maxval;     /* 255 or 65535 */
+	uint16_t *px;        /* w * h * channels samples */
+} px_image;
+
+typedef struct {
+	int quality;         /* JPEG 1..100 */
+	int compression;     /* format-specific choice, 0 = default */
+} px_image_opts;
+
+int px_image_alloc(px_image *img, int w, int h, int channels, unsigned maxval, px_error *err);
+void px_image_free(px_image *img);
+int px_image_read(const char *path, px_image *img, px_error *err);
+int px_image_write(const char *path, int format, const px_image *img, const px_image_opts *opts,
+                   px_error *err);
+int px_image_format_lookup(const char *name);
+const char *px_image_format_ext(int format);
+
+/* Per-format entry points used by px_image_read/px_image_write. The
+ * readers take an open file positioned at its start; name is for messages. */
+int px_sgi_read(FILE *f, const char *name, px_image *img, px_error *err);
+int px_sgi_write(FILE *f, const char *name, const px_image *img, px_error *err);
+int px_png_read(FILE *f, const char *name, px_image *img, px_error *err);
+int px_png_write(FILE *f, const char *name, const px_image *img, px_error *err);
+int px_pnm_read(FILE *f, const char *name, px_image *img, px_error *err);
+int px_pnm_write(FILE *f, const char *name, const px_image *img, int pam, px_error *err);
+
+#endif
