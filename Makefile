@@ -5,6 +5,8 @@
 #   make check SANITIZE=1   the same with ASan+UBSan (objects in build/san, programs in build/san/bin)
 #   make install PREFIX=/usr/local DESTDIR=...
 #   make examples        render examples/ into examples/out/
+#   make demo           install packages, build, render examples/ into examples/out/
+#   make test           install test packages, build, run every test plain and under ASan+UBSan
 #   make bench           benchmarks (timings are reported, never asserted)
 #   make fuzz FUZZTIME=60   longer fuzzing runs
 SHELL := /bin/bash
@@ -46,7 +48,19 @@ UNIT_SRC := $(wildcard tests/unit/*.c)
 UNIT := $(O)/unit-tests
 LIBPX := $(O)/libpx.a
 
-.PHONY: all check install uninstall clean examples bench fuzz tradeoff
+.PHONY: all check install uninstall clean examples bench fuzz tradeoff demo test
+
+# The README's two commands: each installs the Debian packages it needs.
+demo:
+	.ci/deps build
+	$(MAKE) all
+	$(MAKE) examples
+
+test:
+	.ci/deps test
+	$(MAKE) WERROR=1 all
+	$(MAKE) WERROR=1 check
+	$(MAKE) WERROR=1 SANITIZE=1 check
 all: $(PROGS) $(LIBPX)
 
 $(O)/%.o: %.c $(wildcard libpx/*.h formats/*.h)

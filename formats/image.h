@@ -7,6 +7,11 @@
  *   px_image_read(path, img, err)        any supported format, found by content
  *   px_image_write(path, fmt, img, opts, err)  write via a temporary name + rename
  *   px_image_format_lookup(name)         "png" -> PX_IMG_PNG
+ *   px_image_format_ext(fmt)             PX_IMG_PNG -> "png"
+ *   px_image_sniff(c0, c1)               format from the first two bytes
+ *   px_image_fread(f, name, img, err)    read the next image from an open file or pipe
+ *   px_image_fwrite(f, name, fmt, img, opts, err)  write to an open file
+ *   px_image_cleanup_on_signals()        a signal removes px_image_write's temporary file
  *
  * Pixels are interleaved, top row first, channels 1 (grey), 2 (grey+alpha),
  * 3 (RGB) or 4 (RGBA); each sample 0..maxval with maxval 255 or 65535.
@@ -47,6 +52,17 @@ int px_image_write(const char *path, int format, const px_image *img, const px_i
                    px_error *err);
 int px_image_format_lookup(const char *name);
 const char *px_image_format_ext(int format);
+/* PX_IMG_NONE when the bytes start no known format (a pixcon stream
+ * starts "#?", which is none of them). */
+int px_image_sniff(int c0, int c1);
+/* Read one image from f at its current position. A multi-image netpbm
+ * file yields its images one per call (px_pnm_more tells if one follows). */
+int px_image_fread(FILE *f, const char *name, px_image *img, px_error *err);
+int px_image_fwrite(FILE *f, const char *name, int format, const px_image *img,
+                    const px_image_opts *opts, px_error *err);
+/* Install SIGINT/SIGTERM/SIGHUP/SIGQUIT handlers that unlink the temporary
+ * file of a px_image_write in progress, then die by the same signal. */
+void px_image_cleanup_on_signals(void);
 
 /* Per-format entry points used by px_image_read/px_image_write. The
  * readers take an open file positioned at its start; name is for messages. */
@@ -56,5 +72,7 @@ int px_png_read(FILE *f, const char *name, px_image *img, px_error *err);
 int px_png_write(FILE *f, const char *name, const px_image *img, px_error *err);
 int px_pnm_read(FILE *f, const char *name, px_image *img, px_error *err);
 int px_pnm_write(FILE *f, const char *name, const px_image *img, int pam, px_error *err);
+/* After px_pnm_read: 1 if another netpbm image follows in f, 0 at its end. */
+int px_pnm_more(FILE *f);
 
 #endif

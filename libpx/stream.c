@@ -332,33 +332,43 @@ int px_reader_next(px_reader *r, px_record *rec, px_error *err)
 		FAIL("%s: byte %llu: record %llu '%s': length %lu exceeds the limit of %u bytes",
 		     r->name, (unsigned long long)at, (unsigned long long)rec->index, tn,
 		     (unsigned long)rec->len, PX_MAX_RECORD);
-	if (rec->len > r->cap) {
-		/* grow in steps, never to more than the bytes that really arrive:
-		 * a lying length on a short stream costs at most what was sent */
-		size_t want = r->cap ? r->cap : 4096;
-		while (want < rec->len)
-			want *= 2;
-		if (want > PX_MAX_RECORD)
-			want = PX_MAX_RECORD;
-		unsigned char *p = realloc(r->data, want);
-		if (!p) {
-			px_seterr(err, PX_EXIT_IO, "%s: out of memory for a %lu-byte record", r->name,
-			          (unsigned long)rec->len);
-			r->failed = 1;
-			return -1;
+	/* The buffer grows with the bytes that really arrive, never ahead of
+	 * them by more than the size already read: a lying length on a short
+	 * stream costs at most twice what was sent. */
+	size_t have = 0;
+	while (have < rec->len) {
+		size_t want = rec->len;
+		size_t step = have < 65536 ? 65536 : have;
+		if (want - have > step)
+			want = have + step;
+		if (want > r->cap) {
+			size_t nc = r->cap ? r->cap : 4096;
+			while (nc < want)
+				nc *= 2; /* powers of two up to PX_MAX_RECORD */
+			unsigned char *p = realloc(r->data, nc);
+			if (!p) {
+				px_seterr(err, PX_EXIT_IO, "%s: out of memory for a %lu-byte record", r->name,
+				          (unsigned long)rec->len);
+				r->failed = 1;
+				return -1;
+			}
+			r->data = p;
+			r->cap = nc;
 		}
-		r->data = p;
-		r->cap = want;
+		size_t need = want - have;
+		got = rd(r, r->data + have, need);
+		have += got;
+		if (got < need)
+			break;
 	}
-	got = rd(r, r->data, rec->len);
-	if (got < rec->len) {
+	if (have < rec->len) {
 		if (ferror(r->f)) {
 			px_seterr(err, PX_EXIT_IO, "%s: read error: %s", r->name, strerror(errno));
 			r->failed = 1;
 			return -1;
 		}
 		FAIL("%s: byte %llu: record %llu '%s': truncated stream: payload has %zu of %lu bytes",
-		     r->name, (unsigned long long)at, (unsigned long long)rec->index, tn, got,
+		     r->name, (unsigned long long)at, (unsigned long long)rec->index, tn, have,
 		     (unsigned long)rec->len);
 	}
 	got = rd(r, t, 4);
