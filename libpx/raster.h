@@ -8,7 +8,8 @@
  *   px_raster_write(w, r, err)        RAST then one PLNE per plane (inside a frame)
  *   px_raster_take(fr, &r, err)       find RAST+PLNE in a frame, decode, remove them
  *
- * Colour planes R G B hold linear, unclamped light; A is coverage 0..1; Z
+ * Colour planes R G B hold linear, unclamped light, premultiplied by A
+ * (associated alpha); A is coverage 0..1; Z
  * is the eye-space distance along the view axis (positive in front of
  * the camera), PX_Z_EMPTY where nothing was drawn. Clear values: 0 for
  * colour and alpha, PX_Z_EMPTY for Z.
