@@ -1,0 +1,143 @@
+/* px-raster - render a scene stream into raster frames (scanline z-buffer). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "render.h"
+
+static const char usage[] =
+	"px-raster [-x WIDTH] [-y HEIGHT] [-q] [-v] [FILE]\n"
+	"  -x W, -y H  image size (default 640x480; an input raster must match when given)\n"
+	"  -q          no warnings\n"
+	"  -v          per-frame statistics on standard error\n"
+	"  FILE        scene stream to render (default or -: standard input)";
+
+struct cmdline {
+	long w, h;
+	int size_given, quiet, verbose;
+	const char *input;
+};
+
+static void parse(int argc, char **argv, struct cmdline *c)
+{
+	c->w = 640;
+	c->h = 480;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (px_cli_common(a, usage))
+			continue;
+		if (!strcmp(a, "-x") || !strcmp(a, "-y")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "%s needs a number (try -h)", a);
+			long *v = a[1] == 'x' ? &c->w : &c->h;
+			if (!px_parse_int(argv[++i], 1, 32768, v))
+				px_die(PX_EXIT_INPUT, "%s '%s': expected a whole number from 1 to 32768", a, argv[i]);
+			c->size_given = 1;
+		} else if (!strcmp(a, "-q")) {
+			c->quiet = 1;
+		} else if (!strcmp(a, "-v")) {
+			c->verbose = 1;
+		} else if (a[0] == '-' && a[1]) {
+			px_die(PX_EXIT_INPUT, "unknown option '%s' (try -h)", a);
+		} else if (c->input) {
+			px_die(PX_EXIT_INPUT, "more than one input file ('%s' and '%s')", c->input, a);
+		} else {
+			c->input = a;
+		}
+	}
+	if (c->w * c->h > (1L << 27))
+		px_die(PX_EXIT_INPUT, "image size %ldx%ld is too large (at most %ld pixels)", c->w, c->h, 1L << 27);
+}
+
+static void say(void *ctx, const char *msg)
+{
+	(void)ctx;
+	px_warn("%s", msg);
+}
+
+static px_writer *open_output(px_reader *rd)
+{
+	px_error err = { 0 };
+	px_writer *w = px_writer_open(stdout, "stdout", px_reader_header(rd), px_cmdline(), &err);
+	if (!w)
+		px_die_err(&err);
+	return w;
+}
+
+static void write_frame(px_writer *w, px_frame *fr, const px_raster *r, px_error *err)
+{
+	for (int i = 0; i < fr->npre; i++)
+		if (!px_write_record(w, fr->pre[i].type, fr->pre[i].data, fr->pre[i].len, err))
+			px_die_err(err);
+	if (!px_write_frame_begin(w, fr->frame, err))
+		px_die_err(err);
+	for (int i = 0; i < fr->n; i++)
+		if (!px_write_record(w, fr->rec[i].type, fr->rec[i].data, fr->rec[i].len, err))
+			px_die_err(err);
+	if (!px_raster_write(w, r, err) || !px_write_frame_end(w, err))
+		px_die_err(err);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c = { 0 };
+	px_error err = { 0 };
+	px_cli_init(argc, argv, "px-raster");
+	parse(argc, argv, &c);
+
+	px_reader *rd = px_reader_open(c.input, &err);
+	if (!rd)
+		px_die_err(&err);
+	px_writer *w = NULL; /* opened once the first frame rendered: an early error leaves stdout empty */
+	px_render_state state = { 0 };
+	px_render_opts o;
+	px_render_opts_init(&o);
+	o.w = (int)c.w;
+	o.h = (int)c.h;
+	o.size_given = c.size_given;
+	o.warn = c.quiet ? NULL : say;
+	o.state = &state;
+	px_defs defs;
+	px_defs_init(&defs);
+	px_frame fr;
+	px_frame_init(&fr);
+
+	int k;
+	while ((k = px_read_frame(rd, &fr, &err)) == 1) {
+		px_raster *r = NULL;
+		if (!px_render_take_defs(&defs, &fr, &err) || !px_render_raster(&o, &fr, &r, &err) ||
+		    !px_render_frame(&o, &defs, &fr, r, &err))
+			px_die_err(&err);
+		if (c.verbose) {
+			const px_render_stats *s = &state.stats;
+			px_warn("frame %d: %ld objects drawn, %ld culled, %ld passed on; %ld polygons, "
+			        "%ld pixels written; %.3f s", fr.frame, s->drawn, s->culled, s->passed,
+			        s->polygons, s->pixels, s->seconds);
+		}
+		if (!w)
+			w = open_output(rd);
+		write_frame(w, &fr, r, &err);
+		px_raster_free(r);
+	}
+	if (k < 0)
+		px_die_err(&err);
+	if (!w)
+		w = open_output(rd);
+	/* records after the last frame */
+	for (int i = 0; i < fr.npre; i++) {
+		if (px_defs_take(&defs, fr.pre[i].type, fr.pre[i].data, fr.pre[i].len, &err) < 0)
+			px_die_err(&err);
+		if (!px_write_record(w, fr.pre[i].type, fr.pre[i].data, fr.pre[i].len, &err))
+			px_die_err(&err);
+	}
+	if (!px_writer_finish(w, &err))
+		px_die_err(&err);
+	px_writer_free(w);
+	px_frame_free(&fr);
+	px_defs_free(&defs);
+	px_render_state_free(&state);
+	px_reader_close(rd);
+	px_finish_stdout();
+	return PX_EXIT_OK;
+}

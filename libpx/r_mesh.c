@@ -1,0 +1,360 @@
+/*
+ * r_mesh.c - polygon meshes: per-mesh data kept across frames (local
+ * bound, front normals, crease-limited vertex normals) and the r_geom
+ * handed to the pipeline.
+ *
+ * Meshes list vertices clockwise seen from the front (the guide), so the
+ * front normal of polygon (v0 v1 ... ) is the Newell normal of the
+ * reversed order. Normals are computed in the mesh's local coordinates.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "render_local.h"
+
+typedef struct {
+	const px_mesh *mesh;
+	double lo[3], hi[3];      /* local bound */
+	float *fnorm;             /* 3 per polygon, unit or zero */
+	float *cnorm;             /* 3 per corner (index entry), unit or zero */
+} r_meshinfo;
+
+struct px_render_cache {
+	uint32_t cap;
+	r_meshinfo **mesh;        /* by definition id */
+	/* geosphere scratch */
+	double *sv;
+	float *svn, *sfn;
+	uint32_t *scount, *sstart, *sidx;
+	size_t svcap, svncap, sfncap, scountcap, sstartcap, sidxcap;
+};
+
+struct px_render_cache *r_cache_get(px_render_state *st)
+{
+	if (!st->cache)
+		st->cache = calloc(1, sizeof *st->cache);
+	return st->cache;
+}
+
+void px_render_state_free(px_render_state *s)
+{
+	struct px_render_cache *c = s->cache;
+	if (!c)
+		return;
+	for (uint32_t i = 0; i < c->cap; i++)
+		if (c->mesh[i]) {
+			free(c->mesh[i]->fnorm);
+			free(c->mesh[i]->cnorm);
+			free(c->mesh[i]);
+		}
+	free(c->mesh);
+	free(c->sv);
+	free(c->svn);
+	free(c->sfn);
+	free(c->scount);
+	free(c->sstart);
+	free(c->sidx);
+	free(c);
+	s->cache = NULL;
+}
+
+/* Newell normal of polygon p in reversed (front) order: length = 2 area. */
+static px_vec3 front_newell(const px_mesh *m, uint32_t p)
+{
+	uint32_t n = m->count[p], s = m->start[p];
+	double x = 0, y = 0, z = 0;
+	for (uint32_t k = 0; k < n; k++) {
+		const double *a = m->verts + 3 * (size_t)m->idx[s + k];
+		const double *b = m->verts + 3 * (size_t)m->idx[s + (k + 1) % n];
+		x += (a[1] - b[1]) * (a[2] + b[2]);
+		y += (a[2] - b[2]) * (a[0] + b[0]);
+		z += (a[0] - b[0]) * (a[1] + b[1]);
+	}
+	return px_v3(-x, -y, -z);
+}
+
+static void put3(float *f, px_vec3 v)
+{
+	f[0] = r_tofloat(v.x);
+	f[1] = r_tofloat(v.y);
+	f[2] = r_tofloat(v.z);
+}
+
+/*
+ * compute_info - bound, front normals and vertex normals of mesh m.
+ * The normal at each polygon corner is the area-weighted average of the
+ * front normals of the polygons sharing that vertex whose normals lie
+ * within 60 degrees of this polygon's (a box stays faceted, a tessellated
+ * sphere is smooth). 0 on out of memory.
+ */
+static int compute_info(r_meshinfo *mi, const px_mesh *m)
+{
+	mi->mesh = m;
+	for (int j = 0; j < 3; j++) {
+		mi->lo[j] = m->nverts ? m->verts[j] : 0;
+		mi->hi[j] = mi->lo[j];
+	}
+	for (uint32_t i = 0; i < m->nverts; i++)
+		for (int j = 0; j < 3; j++) {
+			double v = m->verts[3 * (size_t)i + j];
+			if (v < mi->lo[j])
+				mi->lo[j] = v;
+			if (v > mi->hi[j])
+				mi->hi[j] = v;
+		}
+	mi->fnorm = malloc(3 * sizeof(float) * (m->npolys ? m->npolys : 1));
+	mi->cnorm = malloc(3 * sizeof(float) * (m->nindices ? m->nindices : 1));
+	px_vec3 *raw = malloc(sizeof *raw * (m->npolys ? m->npolys : 1));
+	uint32_t *off = calloc((size_t)m->nverts + 1, sizeof *off);
+	uint32_t *adj = malloc(sizeof *adj * (m->nindices ? m->nindices : 1));
+	if (!mi->fnorm || !mi->cnorm || !raw || !off || !adj) {
+		free(raw);
+		free(off);
+		free(adj);
+		return 0;
+	}
+	for (uint32_t p = 0; p < m->npolys; p++) {
+		raw[p] = front_newell(m, p);
+		put3(mi->fnorm + 3 * (size_t)p, px_v3_norm(raw[p]));
+	}
+	/* polygons around each vertex, as offsets into adj */
+	for (uint32_t i = 0; i < m->nindices; i++)
+		off[m->idx[i] + 1]++;
+	for (uint32_t v = 0; v < m->nverts; v++)
+		off[v + 1] += off[v];
+	uint32_t *fill = malloc(sizeof *fill * ((size_t)m->nverts + 1));
+	if (!fill) {
+		free(raw);
+		free(off);
+		free(adj);
+		return 0;
+	}
+	memcpy(fill, off, sizeof *fill * ((size_t)m->nverts + 1));
+	for (uint32_t p = 0; p < m->npolys; p++)
+		for (uint32_t k = 0; k < m->count[p]; k++)
+			adj[fill[m->idx[m->start[p] + k]]++] = p;
+	free(fill);
+	for (uint32_t p = 0; p < m->npolys; p++) {
+		px_vec3 np = px_v3_norm(raw[p]);
+		for (uint32_t k = 0; k < m->count[p]; k++) {
+			uint32_t c = m->start[p] + k, v = m->idx[c];
+			px_vec3 sum = px_v3(0, 0, 0);
+			uint32_t prev = (uint32_t)-1;
+			for (uint32_t a = off[v]; a < off[v + 1]; a++) {
+				uint32_t q = adj[a];
+				if (q == prev)
+					continue; /* a polygon naming the vertex twice counts once */
+				prev = q;
+				if (px_v3_dot(px_v3_norm(raw[q]), np) >= R_CREASE_COS)
+					sum = px_v3_add(sum, raw[q]);
+			}
+			if (!(px_v3_len(sum) > 0) || !isfinite(px_v3_len(sum)))
+				sum = np;
+			put3(mi->cnorm + 3 * (size_t)c, px_v3_norm(sum));
+		}
+	}
+	free(raw);
+	free(off);
+	free(adj);
+	return 1;
+}
+
+/* The cached data of mesh m (computed on first use), NULL on oom. */
+static r_meshinfo *mesh_info(struct px_render_cache *c, const px_mesh *m)
+{
+	uint32_t id = m->id;
+	if (id < c->cap && c->mesh[id] && c->mesh[id]->mesh == m)
+		return c->mesh[id];
+	if (id >= c->cap) {
+		uint32_t cap = c->cap ? c->cap : 16;
+		while (cap <= id)
+			cap *= 2;
+		r_meshinfo **nm = realloc(c->mesh, sizeof *nm * cap);
+		if (!nm)
+			return NULL;
+		memset(nm + c->cap, 0, sizeof *nm * (cap - c->cap));
+		c->mesh = nm;
+		c->cap = cap;
+	}
+	r_meshinfo *mi = c->mesh[id];
+	if (mi) {
+		free(mi->fnorm);
+		free(mi->cnorm);
+	} else {
+		mi = calloc(1, sizeof *mi);
+		if (!mi)
+			return NULL;
+	}
+	memset(mi, 0, sizeof *mi);
+	c->mesh[id] = mi;
+	if (!compute_info(mi, m)) {
+		free(mi->fnorm);
+		free(mi->cnorm);
+		mi->fnorm = mi->cnorm = NULL;
+		mi->mesh = NULL;
+		return NULL;
+	}
+	return mi;
+}
+
+/*
+ * r_mesh_geom - the r_geom of a polygon object with mesh m.
+ * Out: g (pointing into m and the cache), and *outside = 1 when the
+ * mesh's bound lies wholly outside the camera's frustum. 0 on oom.
+ */
+int r_mesh_geom(struct px_render_cache *c, const px_mesh *m, const r_camera *cam, const px_mat4 *M,
+                r_geom *g, int *outside)
+{
+	r_meshinfo *mi = mesh_info(c, m);
+	if (!mi)
+		return 0;
+	memset(g, 0, sizeof *g);
+	g->nverts = m->nverts;
+	g->npolys = m->npolys;
+	g->verts = m->verts;
+	g->count = m->count;
+	g->start = m->start;
+	g->idx = m->idx;
+	g->fnorm = mi->fnorm;
+	g->cnorm = mi->cnorm;
+	g->per_side = 1;
+	g->M = *M;
+	/* bound test: all 8 corners outside one plane */
+	px_mat4 E = px_m4_mul(cam->view, *M);
+	unsigned all = 0x1f;
+	for (int k = 0; k < 8; k++) {
+		px_vec3 p = px_v3(k & 1 ? mi->hi[0] : mi->lo[0], k & 2 ? mi->hi[1] : mi->lo[1],
+		                  k & 4 ? mi->hi[2] : mi->lo[2]);
+		px_vec3 e = px_m4_point(&E, p);
+		double q[3] = { e.x, e.y, e.z };
+		all &= r_camera_outcode(cam, q);
+	}
+	*outside = all != 0 || m->npolys == 0;
+	return 1;
+}
+
+static int grow(void **p, size_t *cap, size_t n, size_t size)
+{
+	return r_reserve(p, cap, n ? n : 1, size);
+}
+
+/*
+ * r_sphere_geom - tessellate a geosphere for the camera.
+ * In: semi-axes ax[3] along local x y z, local -> world M. The number of
+ * segments around follows the projected size: with r_px the projected
+ * radius in pixels of the largest axis, n = ceil(pi / acos(1 - 0.25 /
+ * r_px)) (0.25 px chord error), clamped to 8..1024, and n/2 latitude
+ * bands from the +y pole. Normals are analytic, (x/a2, y/b2, z/c2).
+ * Out: g pointing into the cache's scratch; *outside = 1 when the bound
+ * lies outside the frustum (then nothing is tessellated). 0 on oom.
+ */
+int r_sphere_geom(struct px_render_cache *c, const double ax_in[3], const r_camera *cam, const px_mat4 *M,
+                  r_geom *g, int *outside)
+{
+	double ax[3] = { fabs(ax_in[0]), fabs(ax_in[1]), fabs(ax_in[2]) };
+	memset(g, 0, sizeof *g);
+	g->M = *M;
+	px_mat4 E = px_m4_mul(cam->view, *M);
+	px_vec3 ce = px_m4_point(&E, px_v3(0, 0, 0));
+	double frob = 0, rmax = 0;
+	for (int k = 0; k < 3; k++) {
+		px_vec3 col = px_v3(M->m[0][k] * ax[k], M->m[1][k] * ax[k], M->m[2][k] * ax[k]);
+		double l = px_v3_len(col);
+		frob += l * l;
+		if (l > rmax)
+			rmax = l;
+	}
+	double rb = sqrt(frob);
+	double cq[3] = { ce.x, ce.y, ce.z };
+	*outside = 0;
+	for (int k = 0; k < 5; k++) {
+		const double *q = cam->plane[k];
+		if (q[0] * cq[0] + q[1] * cq[1] + q[2] * cq[2] + q[3] < -rb) {
+			*outside = 1;
+			return 1;
+		}
+	}
+	int n = 1024;
+	if (ce.z > rmax) {
+		double rpx = cam->S * rmax / ce.z;
+		double e = 0.25;
+		if (rpx <= e)
+			n = 8;
+		else {
+			double nn = ceil(PX_PI / acos(1 - e / rpx));
+			n = !(nn < 1024) ? 1024 : nn < 8 ? 8 : (int)nn;
+		}
+	}
+	int nb = n / 2;
+	size_t nv = (size_t)(nb - 1) * n + 2, np = (size_t)n * nb, ni = (size_t)n * (nb - 2) * 4 + (size_t)n * 6;
+	if (!grow((void **)&c->sv, &c->svcap, 3 * nv, sizeof(double)) ||
+	    !grow((void **)&c->svn, &c->svncap, 3 * nv, sizeof(float)) ||
+	    !grow((void **)&c->sfn, &c->sfncap, 3 * np, sizeof(float)) ||
+	    !grow((void **)&c->scount, &c->scountcap, np, sizeof(uint32_t)) ||
+	    !grow((void **)&c->sstart, &c->sstartcap, np, sizeof(uint32_t)) ||
+	    !grow((void **)&c->sidx, &c->sidxcap, ni, sizeof(uint32_t)))
+		return 0;
+	double a = ax[0], b = ax[1], cc = ax[2];
+	double wx = b * b * cc * cc, wy = a * a * cc * cc, wz = a * a * b * b;
+	size_t v = 0;
+	for (int i = 0; i <= nb; i++) {
+		double th = PX_PI * i / nb, st = sin(th), ct = cos(th);
+		int ring = i == 0 || i == nb ? 1 : n;
+		if (i == 0)
+			st = 0, ct = 1;
+		if (i == nb)
+			st = 0, ct = -1;
+		for (int j = 0; j < ring; j++) {
+			double ph = 2 * PX_PI * j / n;
+			double x = a * st * cos(ph), y = b * ct, z = cc * st * sin(ph);
+			c->sv[3 * v] = x;
+			c->sv[3 * v + 1] = y;
+			c->sv[3 * v + 2] = z;
+			put3(c->svn + 3 * v, px_v3_norm(px_v3(x * wx, y * wy, z * wz)));
+			v++;
+		}
+	}
+	/* vertex number of ring i (1..nb-1), column j */
+#define SV(i, j) ((uint32_t)(1 + (size_t)((i) - 1) * n + (size_t)((j) % n)))
+	uint32_t south = (uint32_t)(nv - 1);
+	size_t p = 0, k = 0;
+	for (int i = 0; i < nb; i++)
+		for (int j = 0; j < n; j++) {
+			/* clockwise seen from outside */
+			c->sstart[p] = (uint32_t)k;
+			if (i == 0) {
+				c->sidx[k++] = 0;
+				c->sidx[k++] = SV(1, j);
+				c->sidx[k++] = SV(1, j + 1);
+			} else if (i == nb - 1) {
+				c->sidx[k++] = SV(i, j);
+				c->sidx[k++] = south;
+				c->sidx[k++] = SV(i, j + 1);
+			} else {
+				c->sidx[k++] = SV(i, j);
+				c->sidx[k++] = SV(i + 1, j);
+				c->sidx[k++] = SV(i + 1, j + 1);
+				c->sidx[k++] = SV(i, j + 1);
+			}
+			c->scount[p] = (uint32_t)(k - c->sstart[p]);
+			p++;
+		}
+#undef SV
+	px_mesh tmp = { 0 };
+	tmp.verts = c->sv;
+	tmp.count = c->scount;
+	tmp.start = c->sstart;
+	tmp.idx = c->sidx;
+	for (size_t q = 0; q < p; q++)
+		put3(c->sfn + 3 * q, px_v3_norm(front_newell(&tmp, (uint32_t)q)));
+	g->nverts = (uint32_t)nv;
+	g->npolys = (uint32_t)p;
+	g->verts = c->sv;
+	g->count = c->scount;
+	g->start = c->sstart;
+	g->idx = c->sidx;
+	g->fnorm = c->sfn;
+	g->vnorm = c->svn;
+	g->per_side = 0;
+	return 1;
+}

@@ -1,0 +1,73 @@
+/*
+ * render.h - the scanline z-buffer renderer behind px-raster.
+ *
+ *   px_render_opts_init(o)                    defaults: 640x480, silent, no state
+ *   px_render_take_defs(defs, fr, err)        keep every definition record of fr (pre and rec) in defs
+ *   px_render_raster(o, fr, &r, err)          take fr's raster (checked against o) or make R G B A Z
+ *   px_render_frame(o, defs, fr, r, err)      draw fr's objects into r, removing the records drawn
+ *   px_render_state_free(s)                   release what a px_render_state collected
+ *
+ * Inside, the geometry front end (r_*.c: camera, transforms, tessellation,
+ * clipping, lighting) feeds the rasterization driver (d_*.c: triangles,
+ * lines, z-buffer) through render_local.h.
+ *
+ * Conventions: world units, right-handed; the raster's Z plane holds the
+ * eye-space distance along the view axis; colour is linear and never
+ * clamped; every value written to a plane is finite.
+ */
+#ifndef PX_RENDER_H
+#define PX_RENDER_H
+
+#include "raster.h"
+#include "scene.h"
+#include "stream.h"
+
+/* Per-frame statistics (filled by px_render_frame when o->state is set). */
+typedef struct {
+	long drawn;       /* objects rendered (their records consumed) */
+	long culled;      /* of those, objects whose bound lay outside the view */
+	long passed;      /* objects of kinds not rendered yet, passed through */
+	long polygons;    /* polygons sent to the rasterizer (after tessellation) */
+	long pixels;      /* pixels written (depth test passed) */
+	double seconds;   /* wall time of px_render_frame */
+} px_render_stats;
+
+struct px_render_cache;
+
+/* What the renderer keeps across frames: one-time warnings already given,
+ * per-mesh data (bounds, normals), the last frame's statistics. Start it
+ * zeroed; free with px_render_state_free. */
+typedef struct {
+	unsigned warned;
+	struct px_render_cache *cache;
+	px_render_stats stats;
+} px_render_state;
+
+typedef struct {
+	int w, h;                   /* size of a new raster */
+	int size_given;             /* w/h given explicitly: an input raster must match */
+	/* warnings (one-time ones at most once per state); NULL = silent */
+	void (*warn)(void *ctx, const char *msg);
+	void *warn_ctx;
+	px_render_state *state;     /* may be NULL: nothing kept across frames */
+} px_render_opts;
+
+void px_render_opts_init(px_render_opts *o);
+/* Decode every definition record in fr (fr->pre then fr->rec, in order)
+ * into defs. The records stay in fr. 1 ok, 0 error (bad or repeated
+ * definition). */
+int px_render_take_defs(px_defs *defs, px_frame *fr, px_error *err);
+/* Take the raster fr carries, removing its records, or make a new one of
+ * o->w x o->h with planes R G B A Z. A taken raster gets the planes R G B
+ * A Z it lacks; with o->size_given its size must equal o->w x o->h.
+ * 1 ok with *out set, 0 error. */
+int px_render_raster(const px_render_opts *o, px_frame *fr, px_raster **out, px_error *err);
+/* Render the frame: camera (first CAMERA, else defaults), light (first
+ * non-beam LIGHT, else the default), then every polygon and geosphere
+ * object, whose OBJ records are removed from fr. Other records stay. r
+ * must have planes R G B A Z; drawing is depth-tested against its Z.
+ * 1 ok, 0 error with err set (the raster may be partly drawn). */
+int px_render_frame(const px_render_opts *o, px_defs *defs, px_frame *fr, px_raster *r, px_error *err);
+void px_render_state_free(px_render_state *s);
+
+#endif
