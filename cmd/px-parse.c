@@ -1,0 +1,82 @@
+/*
+ * px-parse - read a .list scene and the data files it names, write a
+ * pixcon scene stream (see px-parse(1), px-list(5)).
+ */
+#include <limits.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "list.h"
+#include "stream.h"
+
+static const char usage[] = "px-parse [-f FIRST-LAST] [-q] [-v] [FILE.list]";
+
+struct cmdline {
+	const char *input;   /* NULL: stdin */
+	int first, last;     /* frame range */
+	int quiet, verbose;
+};
+
+static void parse_cmdline(int argc, char **argv, struct cmdline *c)
+{
+	c->input = NULL;
+	c->first = 1;
+	c->last = INT_MAX;
+	c->quiet = c->verbose = 0;
+	int i;
+	for (i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (px_cli_common(a, usage))
+			continue;
+		if (!strcmp(a, "--")) {
+			i++;
+			break;
+		}
+		if (a[0] != '-' || !a[1])
+			break;
+		if (!strcmp(a, "-f")) {
+			if (i + 1 >= argc || !px_parse_range(argv[i + 1], &c->first, &c->last))
+				px_die(PX_EXIT_INPUT, "-f needs a frame range FIRST-LAST (e.g. 2-5), found '%s'",
+				       i + 1 < argc ? argv[i + 1] : "nothing");
+			i++;
+		} else if (!strcmp(a, "-q"))
+			c->quiet = 1;
+		else if (!strcmp(a, "-v"))
+			c->verbose = 1;
+		else {
+			px_warn("unknown option '%s'", a);
+			px_usage(usage);
+		}
+	}
+	if (i < argc)
+		c->input = argv[i++];
+	if (i < argc) {
+		px_warn("only one input file, found '%s' too", argv[i]);
+		px_usage(usage);
+	}
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	px_error err = { 0 };
+	px_list s;
+	px_cli_init(argc, argv, "px-parse");
+	parse_cmdline(argc, argv, &c);
+	px_list_init(&s);
+	if (!px_list_load(&s, c.input, &err))
+		px_die_err(&err);
+	px_writer *w = px_writer_open(stdout, "stdout", NULL, px_cmdline(), &err);
+	if (!w)
+		px_die_err(&err);
+	if (!px_list_emit(&s, w, c.first, c.last, &err) || !px_writer_finish(w, &err))
+		px_die_err(&err);
+	px_writer_free(w);
+	if (c.verbose && !c.quiet)
+		fprintf(stderr, "px-parse: %d objects, %d frames written of %d, %u definitions\n",
+		        s.nobj, s.emitted_frames, s.frame_count, (unsigned)s.next_id);
+	px_list_free(&s);
+	px_finish_stdout();
+	return 0;
+}

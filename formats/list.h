@@ -1,0 +1,67 @@
+/*
+ * list.h - the .list scene language (see px-list(5)): parse a scene into
+ * memory, with every data file it names loaded and checked, then emit it
+ * as a pixcon stream.
+ *
+ *   px_list_init(s)                           an empty scene
+ *   px_list_parse(s, buf, n, name, dir, err)  parse a .list text; relative file
+ *                                             names resolve against dir
+ *   px_list_load(s, path, err)                read path (NULL or "-": stdin) and parse it
+ *   px_list_emit(s, w, first, last, err)      SCNI, then frames first..last (clipped to
+ *                                             1..frame_count) with their definitions
+ *   px_list_free(s)
+ *
+ * Nothing is written until the whole scene has parsed and validated, so a
+ * bad scene leaves the output empty.
+ */
+#ifndef PX_LIST_H
+#define PX_LIST_H
+
+#include <stdint.h>
+
+#include "error.h"
+#include "scene.h"
+#include "scenefiles.h"
+#include "stream.h"
+
+enum { PX_DEF_MESH = 1, PX_DEF_GRID, PX_DEF_MATERIAL, PX_DEF_REF };
+
+/* One definition, loaded once per kind + stored path. */
+typedef struct {
+	int kind;              /* PX_DEF_* */
+	int refkind;           /* PX_REF_* for PX_DEF_REF */
+	char *path;            /* stored path (dir/name), or the shader name */
+	char *written;         /* the name as written where it was first named */
+	px_mesh mesh;
+	px_grid grid;
+	px_material mat;
+	px_srcpos *sidepos;    /* position of each material side's index in its .ilm */
+	px_texfile tex;        /* .tex/.tes/.tsb/.vid/.3dt */
+	uint32_t id;           /* stream id once emitted, 0 before */
+} px_list_def;
+
+enum { PX_USE_MESH, PX_USE_MATERIAL, PX_USE_TEX2D, PX_USE_TEX3D, PX_USE_DISP, PX_USES };
+
+typedef struct {
+	px_object o;           /* ids in o are filled in by px_list_emit */
+	int line, col;         /* of the primitive's name */
+	int use[PX_USES];      /* index into defs, -1 none; emission order */
+} px_list_obj;
+
+typedef struct {
+	int frame_count, object_count;
+	int nobj, capobj;
+	px_list_obj *obj;
+	int ndef, capdef;
+	px_list_def *def;
+	uint32_t next_id;      /* last id given out by px_list_emit */
+	int emitted_frames;
+} px_list;
+
+void px_list_init(px_list *s);
+int px_list_parse(px_list *s, const char *buf, size_t n, const char *name, const char *dir, px_error *err);
+int px_list_load(px_list *s, const char *path, px_error *err);
+int px_list_emit(px_list *s, px_writer *w, int first, int last, px_error *err);
+void px_list_free(px_list *s);
+
+#endif
