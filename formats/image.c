@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "codecs.h"
 #include "image.h"
 
 int px_image_alloc(px_image *img, int w, int h, int channels, unsigned maxval, px_error *err)
@@ -101,6 +102,7 @@ int px_image_sniff(int c0, int c1)
 
 int px_image_fread(FILE *f, const char *name, px_image *img, px_error *err)
 {
+	long at = ftell(f);
 	int c0 = getc(f), c1 = c0 == EOF ? EOF : getc(f);
 	if (c0 == EOF || c1 == EOF) {
 		if (ferror(f))
@@ -112,7 +114,7 @@ int px_image_fread(FILE *f, const char *name, px_image *img, px_error *err)
 	int fmt = px_image_sniff(c0, c1);
 	/* the readers want the file from its first byte: seek back, or on a
 	 * pipe push back the two bytes (glibc steps back in its buffer) */
-	if (fseek(f, 0, SEEK_SET) != 0) {
+	if (at < 0 || fseek(f, at, SEEK_SET) != 0) {
 		if (ungetc(c1, f) == EOF || ungetc(c0, f) == EOF) {
 			px_seterr(err, PX_EXIT_INTERNAL, "%s: cannot push back the magic bytes", name);
 			return 0;
@@ -126,13 +128,19 @@ int px_image_fread(FILE *f, const char *name, px_image *img, px_error *err)
 	case PX_IMG_PPM:
 	case PX_IMG_PAM:
 		return px_pnm_read(f, name, img, err);
-	case PX_IMG_NONE:
+	case PX_IMG_BMP:
+		return px_bmp_read(f, name, img, err);
+	case PX_IMG_JPEG:
+		return px_jpeg_read(f, name, img, err);
+	case PX_IMG_TIFF:
+		return px_tiff_read(f, name, img, err);
+	case PX_IMG_GIF:
+		return px_gif_read(f, name, img, err);
+	case PX_IMG_ILBM:
+		return px_ilbm_read(f, name, img, err);
+	default:
 		px_seterr(err, PX_EXIT_INPUT, "%s: not an image in a known format (first bytes %02x %02x)",
 		          name, (unsigned)c0, (unsigned)c1);
-		return 0;
-	default:
-		px_seterr(err, PX_EXIT_INPUT, "%s: %s images are not supported yet", name,
-		          px_image_format_ext(fmt));
 		return 0;
 	}
 }
@@ -156,7 +164,6 @@ int px_image_read(const char *path, px_image *img, px_error *err)
 int px_image_fwrite(FILE *f, const char *name, int format, const px_image *img, const px_image_opts *opts,
                     px_error *err)
 {
-	(void)opts;
 	switch (format) {
 	case PX_IMG_RGB:
 		return px_sgi_write(f, name, img, err);
@@ -166,8 +173,16 @@ int px_image_fwrite(FILE *f, const char *name, int format, const px_image *img, 
 		return px_pnm_write(f, name, img, 0, err);
 	case PX_IMG_PAM:
 		return px_pnm_write(f, name, img, 1, err);
+	case PX_IMG_BMP:
+		return px_bmp_write(f, name, img, err);
+	case PX_IMG_JPEG:
+		return px_jpeg_write(f, name, img, opts ? opts->quality : 0, err);
+	case PX_IMG_TIFF:
+		return px_tiff_write(f, name, img, opts ? opts->compression : 0, err);
+	case PX_IMG_GIF:
+		return px_gif_write(f, name, img, err);
 	default:
-		px_seterr(err, PX_EXIT_INPUT, "%s: writing %s images is not supported yet", name,
+		px_seterr(err, PX_EXIT_INPUT, "%s: writing %s images is not supported", name,
 		          px_image_format_ext(format) ? px_image_format_ext(format) : "unknown");
 		return 0;
 	}
