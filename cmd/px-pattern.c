@@ -106,9 +106,10 @@ static void fill(const struct cmdline *c, int f, px_raster *r)
 				v[0] = v[1] = v[2] = on;
 			} else
 				v[0] = v[1] = v[2] = 1;
-			R[i] = (float)(c->col[0] * v[0]);
-			G[i] = (float)(c->col[1] * v[1]);
-			B[i] = (float)(c->col[2] * v[2]);
+			/* colour is premultiplied by coverage (px-stream(5)) */
+			R[i] = (float)(c->col[0] * v[0] * c->alpha);
+			G[i] = (float)(c->col[1] * v[1] * c->alpha);
+			B[i] = (float)(c->col[2] * v[2] * c->alpha);
 			A[i] = (float)c->alpha;
 			Z[i] = (float)(1 + x);
 		}

@@ -74,13 +74,20 @@ int px_frame_to_image(const px_raster *r, const px_frameimage_opts *o, px_image 
 		return 0;
 	}
 	size_t n = (size_t)src->w * (size_t)src->h;
+	/* The stream's colour is premultiplied by coverage. Without an alpha
+	 * channel that is the picture over black, written as it is; with one,
+	 * image files expect unassociated colour, so divide by A first. */
+	const float *a = o->alpha ? px_raster_plane(src, "A") : NULL;
 	for (int c = 0; c < ch; c++) {
 		const float *p = px_raster_plane(src, names[c]);
 		/* alpha is coverage, never gamma-corrected */
 		double g = c == 3 ? 1.0 : o->gamma;
-		for (size_t i = 0; i < n; i++)
-			img->px[i * (size_t)ch + (size_t)c] =
-				(uint16_t)px_frameimage_quantise(p ? p[i] : 1.0f, g, o->maxval);
+		for (size_t i = 0; i < n; i++) {
+			double v = p ? p[i] : 1.0;
+			if (a && c < 3)
+				v = a[i] > 0 ? v / a[i] : 0;
+			img->px[i * (size_t)ch + (size_t)c] = (uint16_t)px_frameimage_quantise(v, g, o->maxval);
+		}
 	}
 	px_raster_free(tmp);
 	return 1;
@@ -98,10 +105,12 @@ px_raster *px_image_to_raster(const px_image *img, px_error *err)
 	double inv = 1.0 / img->maxval;
 	for (size_t i = 0; i < n; i++) {
 		const uint16_t *s = img->px + i * (size_t)ch;
+		/* image colour is unassociated; the stream's is premultiplied */
+		double av = alpha ? s[ch - 1] * inv : 1.0;
 		for (int c = 0; c < 3; c++)
-			pl[c][i] = (float)(s[ch >= 3 ? c : 0] * inv);
+			pl[c][i] = (float)(s[ch >= 3 ? c : 0] * inv * av);
 		if (alpha)
-			pl[3][i] = (float)(s[ch - 1] * inv);
+			pl[3][i] = (float)av;
 	}
 	return r;
 }

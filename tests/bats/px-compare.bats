@@ -31,11 +31,13 @@ field() {
 }
 
 @test "px-compare: A is compared when both have it" {
-	px-pattern -x 2 -y 2 -a 1 > a.pxs
-	px-pattern -x 2 -y 2 -a 0 > b.pxs
+	# premultiplied: solid white at coverage 0.5 is 0.5 in R G B A, so
+	# every channel differs from coverage 1 by 0.5
+	px-pattern -x 2 -y 2 -k solid -a 1 > a.pxs
+	px-pattern -x 2 -y 2 -k solid -a 0.5 > b.pxs
 	run --separate-stderr px-compare a.pxs b.pxs
 	[ "$(field rms "${lines[0]}")" = 0.5 ]
-	[[ "${lines[0]}" == *"A rms 1 max 1)" ]]
+	[[ "${lines[0]}" == *"R rms 0.5 max 0.5, G rms 0.5 max 0.5, B rms 0.5 max 0.5, A rms 0.5 max 0.5)" ]]
 }
 
 @test "px-compare: the readers give exact values for netpbm-made images" {

@@ -81,6 +81,11 @@ samples() {
 	diff got <(printf '4\n2\n255\n'; for i in 1 2 3 4 5 6 7 8; do echo 64; done)
 	sgitopnm -channel=3 a.00000.rgb 2>/dev/null | samples > got
 	diff got <(printf '4\n2\n255\n'; for i in 1 2 3 4 5 6 7 8; do echo 64; done)
+	# the stream's colour is premultiplied by coverage; image files hold
+	# unassociated colour, so the ramp comes back undivided: R = (x+0.5)/4,
+	# G = (y+0.5)/2, B = 1/2 (frame 1 of 1)
+	pngtopam a.00000.png | samples > got
+	diff got <(printf '4\n2\n255\n'; for g in 64 191; do for r in 32 96 159 223; do printf '%s\n' $r $g 128; done; done)
 	# without -alpha there is none
 	px-pattern -x 4 -y 2 | px-encode -png n
 	file n.00000.png | grep -q 'RGB,'
