@@ -72,6 +72,9 @@ $(LIBPX): $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
+# model import lives in its own process (LIBRARIES.md): only convert links assimp
+$(BIN)/convert: LDLIBS += $(shell pkg-config --libs assimp 2>/dev/null || echo -lassimp)
+
 $(BIN)/%: $(O)/cmd/%.o $(LIBPX)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(LIBPX) $(LDLIBS)
