@@ -111,13 +111,15 @@ install: $(PROGS)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
 	for p in $(PROGS); do n=$$(basename $$p); [ "$$n" = convert ] && n=px-convert; \
 		install -m 755 $$p $(DESTDIR)$(PREFIX)/bin/$$n; done
-	for m in $(MAN1); do install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man1/; done
+	for m in $(MAN1); do n=$$(basename $$m); [ "$$n" = convert.1 ] && n=px-convert.1; \
+		install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man1/$$n; done
 	for m in $(MAN5); do install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man5/; done
 
 uninstall:
 	for p in $(PROGS); do n=$$(basename $$p); [ "$$n" = convert ] && n=px-convert; \
 		rm -f $(DESTDIR)$(PREFIX)/bin/$$n; done
-	for m in $(MAN1) $(MAN5); do rm -f $(DESTDIR)$(PREFIX)/share/man/$$(basename $$(dirname $$m))/$$(basename $$m); done
+	for m in $(MAN1) $(MAN5); do n=$$(basename $$m); [ "$$n" = convert.1 ] && n=px-convert.1; \
+		rm -f $(DESTDIR)$(PREFIX)/share/man/$$(basename $$(dirname $$m))/$$n; done
 
 clean:
 	rm -rf build bin examples/out

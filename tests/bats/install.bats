@@ -1,0 +1,34 @@
+# tests: make install, make uninstall
+# requires: make
+load helper
+
+@test "make install puts every program and man page under DESTDIR/PREFIX" {
+	make -s -C "$ROOT" install PREFIX=/opt/px DESTDIR="$T/stage" >/dev/null
+	for c in "$ROOT"/cmd/*.c; do
+		n=$(basename "$c" .c)
+		[ "$n" = convert ] && n=px-convert
+		[ -x "$T/stage/opt/px/bin/$n" ] || { echo "missing bin/$n"; false; }
+	done
+	[ ! -e "$T/stage/opt/px/bin/convert" ]
+	for m in "$ROOT"/man/man1/*.1 "$ROOT"/man/man5/*.5; do
+		n=$(basename "$m")
+		[ "$n" = convert.1 ] && n=px-convert.1
+		s=$(basename "$(dirname "$m")")
+		[ -f "$T/stage/opt/px/share/man/$s/$n" ] || { echo "missing $s/$n"; false; }
+	done
+	# an installed program runs
+	"$T/stage/opt/px/bin/px-parse" --version | grep -q '^px-parse (pixcon) '
+	make -s -C "$ROOT" uninstall PREFIX=/opt/px DESTDIR="$T/stage" >/dev/null
+	[ -z "$(find "$T/stage" -type f)" ]
+}
+
+@test "every program has a man page with the required sections" {
+	for c in "$ROOT"/cmd/*.c; do
+		n=$(basename "$c" .c)
+		m="$ROOT/man/man1/$n.1"
+		[ -f "$m" ] || { echo "no man page for $n"; false; }
+		for s in NAME SYNOPSIS DESCRIPTION OPTIONS EXAMPLES "EXIT STATUS" "SEE ALSO"; do
+			grep -q "^\.SH \"\{0,1\}$s" "$m" || { echo "$m lacks $s"; false; }
+		done
+	done
+}
