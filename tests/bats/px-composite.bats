@@ -131,8 +131,9 @@ FLT_MAX=3.4028234663852886e38
 }
 
 @test "-over: premultiplied, the formula of px-stream(5), checked per pixel" {
-	# front: R = G = B = 0.5 with A = 0.25; back: the ramp R = (x+0.5)/4, G = (y+0.5)/2, B = 0.5
-	px-pattern -x 4 -y 2 -k solid -c 0.5 0.5 0.5 -a 0.25 > front.pxs
+	# front: px-pattern premultiplies, so -c 2 2 2 at coverage 0.25 holds
+	# R = G = B = 0.5 with A = 0.25; back: the ramp R = (x+0.5)/4, G = (y+0.5)/2, B = 0.5
+	px-pattern -x 4 -y 2 -k solid -c 2 2 2 -a 0.25 > front.pxs
 	px-pattern -x 4 -y 2 > back.pxs
 	px-composite -over front.pxs back.pxs > out.pxs
 	R=$(awk 'BEGIN { for (y = 0; y < 2; y++) for (x = 0; x < 4; x++) printf "%.9g ", 0.5 + 0.75 * (x + 0.5) / 4 }')
@@ -167,8 +168,9 @@ FLT_MAX=3.4028234663852886e38
 @test "-bg: a netpbm PNG under a quarter-covered frame (px-compare against the formula)" {
 	ppmmake rgb:ff/00/00 8 8 | pnmtopng > bg.png
 	px-pattern -x 8 -y 8 -n 2 -k solid -c 0 0 1 -a 0.25 | px-composite -bg bg.png > out.pxs
-	# R = 0 + (1 - 0.25) * 1, G = 0, B = 1 + 0.75 * 0, A = 1
-	px-pattern -x 8 -y 8 -n 2 -k solid -c 0.75 0 1 | px-compare -m 1e-6 out.pxs -
+	# the front is premultiplied blue: B = 0.25, A = 0.25, so
+	# R = 0 + (1 - 0.25) * 1, G = 0, B = 0.25 + 0.75 * 0, A = 1
+	px-pattern -x 8 -y 8 -n 2 -k solid -c 0.75 0 0.25 | px-compare -m 1e-6 out.pxs -
 	pxs check out.pxs 2 A $(printf '1 %.0s' $(seq 64))
 	# scaled to a frame of another size, a solid canvas stays solid
 	px-pattern -x 20 -y 3 -k solid -c 0 0 0 -a 0 | px-composite -bg bg.png > big.pxs
