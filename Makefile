@@ -87,9 +87,11 @@ FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
 FUZZ_BIN := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRC))
 FUZZ_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -D_POSIX_C_SOURCE=200809L -g -O1 -Ilibpx -Iformats $(PKG_CFLAGS) \
 	-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -pthread
-build/fuzz/%: tests/fuzz/%.c $(LIB_SRC) $(wildcard libpx/*.h formats/*.h)
+# assimp is never fuzzed in-process (LIBRARIES.md): its importer stays out
+FUZZ_LIB_SRC := $(filter-out formats/assimp_import.c,$(LIB_SRC))
+build/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_SRC) $(wildcard libpx/*.h formats/*.h)
 	@mkdir -p $(dir $@)
-	clang $(FUZZ_CFLAGS) -o $@ $< $(LIB_SRC) $(LDLIBS)
+	clang $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_LIB_SRC) $(LDLIBS)
 
 FUZZTIME ?= 10
 check: $(PROGS) $(UNIT) $(FUZZ_BIN)

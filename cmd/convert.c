@@ -1,0 +1,306 @@
+/*
+ * convert (installed as px-convert) - 3D model files to a pixcon .spg,
+ * with a .ilm for its materials and a .tex for its texture coordinates
+ * (see px-convert(1)).
+ */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "image.h"
+#include "lex.h"
+#include "model.h"
+
+static const char usage[] = "px-convert [-o NAME] [-f FORMAT] [-t] [-s SCALE] [-c] [-q] [-v] [INPUT]";
+
+#define TEX_ASSUMED 256   /* texels per side of a texture image that cannot be read */
+
+struct cmdline {
+	const char *input;   /* NULL: standard input */
+	const char *name;    /* output base, NULL: from the input */
+	const char *fmtname; /* -f, NULL: by extension */
+	int format, triangulate, flip, quiet, verbose;
+	double scale;
+};
+
+static void parse(int argc, char **argv, struct cmdline *c)
+{
+	memset(c, 0, sizeof *c);
+	c->scale = 1;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+		if (px_cli_common(a, usage))
+			continue;
+		if (!strcmp(a, "-o") || !strcmp(a, "-f") || !strcmp(a, "-s")) {
+			if (!v)
+				px_die(PX_EXIT_INPUT, "%s needs a value\nusage: %s", a, usage);
+			i++;
+			if (a[1] == 'o')
+				c->name = v;
+			else if (a[1] == 'f')
+				c->fmtname = v;
+			else if (!px_parse_double(v, &c->scale) || !(c->scale > 0) || c->scale > 1e12)
+				px_die(PX_EXIT_INPUT, "-s: '%s' is not a scale factor above 0", v);
+		} else if (!strcmp(a, "-t"))
+			c->triangulate = 1;
+		else if (!strcmp(a, "-c"))
+			c->flip = 1;
+		else if (!strcmp(a, "-q"))
+			c->quiet = 1;
+		else if (!strcmp(a, "-v"))
+			c->verbose = 1;
+		else if ((a[0] != '-' || !a[1] || !strcmp(a, "-")) && !c->input)
+			c->input = strcmp(a, "-") ? a : NULL;
+		else
+			px_die(PX_EXIT_INPUT, "unknown argument '%s'\nusage: %s", a, usage);
+	}
+	if (c->fmtname) {
+		c->format = px_model_format_lookup(c->fmtname);
+		if (c->format == PX_MODEL_NONE) {
+			/* any other name is an assimp format's extension */
+			char ext[64];
+			snprintf(ext, sizeof ext, ".%s", c->fmtname);
+			if (strlen(c->fmtname) > 32 || !px_assimp_knows(ext))
+				px_die(PX_EXIT_INPUT, "-f: unknown format '%s' (slider, byu, or a format assimp reads: obj, 3ds, ply, ...)",
+				       c->fmtname);
+			c->format = PX_MODEL_ASSIMP;
+		}
+	} else
+		c->format = c->input ? px_model_format_of(c->input) : PX_MODEL_NONE;
+	if (!c->input && !c->fmtname)
+		px_die(PX_EXIT_INPUT, "reading standard input needs -f FORMAT\nusage: %s", usage);
+	if (!c->input && !c->name)
+		px_die(PX_EXIT_INPUT, "reading standard input needs -o NAME\nusage: %s", usage);
+	if (px_model_unsupported(c->format))
+		px_die(PX_EXIT_INPUT, "%s%s%s", c->input ? c->input : "", c->input ? ": " : "",
+		       px_model_unsupported(c->format));
+}
+
+/* Read the input into m in its own winding; 0 with err on failure. */
+static int load(const struct cmdline *c, px_model *m, px_error *err)
+{
+	const char *name = c->input ? c->input : "-";
+	char *buf = NULL;
+	size_t n = 0;
+	int ok;
+	if (c->format == PX_MODEL_ASSIMP && c->input) {
+		/* assimp reads the file itself (with its .mtl and other side files),
+		 * unless -f names a format other than the file's extension */
+		FILE *f = fopen(c->input, "rb");
+		struct stat st;
+		if (!f) {
+			px_seterr(err, PX_EXIT_INPUT, "%s: %s", name, strerror(errno));
+			return 0;
+		}
+		int dir = fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode);
+		fclose(f);
+		if (dir) {
+			px_seterr(err, PX_EXIT_INPUT, "%s: Is a directory", name);
+			return 0;
+		}
+		const char *dot = strrchr(c->input, '.');
+		if (!c->fmtname || !strcasecmp(c->fmtname, "assimp") || (dot && !strcasecmp(dot + 1, c->fmtname)))
+			return px_assimp_read(c->input, NULL, 0, NULL, c->triangulate ? PX_ASSIMP_TRIANGULATE : 0, m, err);
+	}
+	if (!px_read_file(c->input, 0, &buf, &n, err)) {
+		px_error e = *err;
+		px_seterr(err, e.status, "%s: %s", name, e.msg);
+		return 0;
+	}
+	if (c->format == PX_MODEL_SLIDER)
+		ok = px_slider_parse(buf, n, name, m, err);
+	else if (c->format == PX_MODEL_BYU)
+		ok = px_byu_parse(buf, n, name, m, err);
+	else
+		ok = px_assimp_read(name, buf, n, strcasecmp(c->fmtname, "assimp") ? c->fmtname : "",
+		                    c->triangulate ? PX_ASSIMP_TRIANGULATE : 0, m, err);
+	if (!ok && c->format != PX_MODEL_ASSIMP && strncmp(err->msg, name, strlen(name))) {
+		/* model.c's messages (limits, NaN) carry no file name */
+		px_error e = *err;
+		px_seterr(err, e.status, "%s: %s", name, e.msg);
+	}
+	free(buf);
+	return ok;
+}
+
+enum { OUT_SPG, OUT_ILM, OUT_TEX };
+
+struct outputs {
+	const px_model *m;
+	int n, kind[3];
+	char *path[3];
+	char **images;       /* per material: name written in the .tex, or NULL */
+	int *sizes;          /* per material: width, height in texels */
+};
+
+/*
+ * Name and size of each material's texture image, for the .tex: the name
+ * as the model gives it (backslashes turned into slashes), made to
+ * resolve from the directory of the .tex (out) when that differs from the
+ * model's (in); the size read from the image, or TEX_ASSUMED square with
+ * a warning when the image cannot be read.
+ */
+static int textures(const struct cmdline *c, const px_model *m, const char *base, struct outputs *o,
+                    px_error *err)
+{
+	char indir[PATH_MAX], outdir[PATH_MAX], fs[PATH_MAX], real[PATH_MAX];
+	px_path_dir(c->input ? c->input : "-", indir, sizeof indir);
+	if (!c->input)
+		strcpy(indir, ".");
+	px_path_dir(base, outdir, sizeof outdir);
+	o->images = calloc((size_t)m->nmats + 1, sizeof *o->images);
+	o->sizes = calloc(2 * ((size_t)m->nmats + 1), sizeof *o->sizes);
+	if (!o->images || !o->sizes) {
+		px_seterr(err, PX_EXIT_IO, "out of memory");
+		return 0;
+	}
+	for (uint32_t k = 0; k < m->nmats; k++) {
+		if (!m->mats[k].texture)
+			continue;
+		char tex[PATH_MAX];
+		snprintf(tex, sizeof tex, "%s", m->mats[k].texture);
+		for (char *p = tex; *p; p++)
+			if (*p == '\\')
+				*p = '/';
+		const char *name = tex;
+		if (!px_path_join(indir, tex, fs, sizeof fs)) {
+			px_seterr(err, PX_EXIT_INPUT, "texture name too long: %.200s", tex);
+			return 0;
+		}
+		if (tex[0] != '/' && strcmp(indir, outdir))
+			name = !strcmp(outdir, ".") ? fs : realpath(fs, real) ? real : fs;
+		if (!(o->images[k] = strdup(name))) {
+			px_seterr(err, PX_EXIT_IO, "out of memory");
+			return 0;
+		}
+		px_image img;
+		px_error ie;
+		if (px_image_read(fs, &img, &ie)) {
+			o->sizes[2 * k] = img.w;
+			o->sizes[2 * k + 1] = img.h;
+			px_image_free(&img);
+		} else {
+			o->sizes[2 * k] = o->sizes[2 * k + 1] = TEX_ASSUMED;
+			if (!c->quiet)
+				px_warn("%s (%s): texel coordinates assume a %dx%d image", fs, ie.msg, TEX_ASSUMED,
+				        TEX_ASSUMED);
+		}
+	}
+	return 1;
+}
+
+static int write_one(int k, FILE *f, const char *path, void *ctx, px_error *err)
+{
+	struct outputs *o = ctx;
+	switch (o->kind[k]) {
+	case OUT_SPG:
+		return px_model_write_spg(o->m, f, path, err);
+	case OUT_ILM:
+		return px_model_write_ilm(o->m, f, path, err);
+	default:
+		return px_model_write_tex(o->m, f, path, o->images, o->sizes, err) >= 0;
+	}
+}
+
+/* NAME from -o (a trailing .spg dropped) or the input's base name
+ * without its extension, in the current directory. */
+static char *base_name(const struct cmdline *c)
+{
+	char *b;
+	if (c->name) {
+		b = strdup(c->name);
+		size_t l = b ? strlen(b) : 0;
+		if (l > 4 && !strcasecmp(b + l - 4, ".spg"))
+			b[l - 4] = 0;
+	} else {
+		const char *s = strrchr(c->input, '/');
+		b = strdup(s ? s + 1 : c->input);
+		char *dot = b ? strrchr(b, '.') : NULL;
+		if (dot && dot != b)
+			*dot = 0;
+	}
+	if (!b)
+		px_die(PX_EXIT_IO, "out of memory");
+	if (!*b || b[strlen(b) - 1] == '/')
+		px_die(PX_EXIT_INPUT, "-o: '%s' names no file", b);
+	return b;
+}
+
+/* Decide the files to write (.spg always, .ilm when a polygon has a
+ * material, .tex when a textured polygon has uv) and write them all or none. */
+static void write_outputs(const struct cmdline *c, const px_model *m)
+{
+	struct outputs o;
+	px_error err;
+	char *base = base_name(c);
+	static const char *const ext[] = { ".spg", ".ilm", ".tex" };
+	int has_mat = 0;
+	memset(&o, 0, sizeof o);
+	o.m = m;
+	for (uint32_t p = 0; p < m->npolys && !has_mat; p++)
+		has_mat = m->mat[p] >= 0;
+	o.kind[o.n++] = OUT_SPG;
+	if (has_mat)
+		o.kind[o.n++] = OUT_ILM;
+	if (px_model_tex_polys(m)) {
+		if (!textures(c, m, base, &o, &err))
+			px_die_err(&err);
+		o.kind[o.n++] = OUT_TEX;
+	} else if (m->has_uv && !c->quiet)
+		px_warn("%s: texture coordinates without a texture image: no .tex written",
+		        c->input ? c->input : "-");
+	for (int k = 0; k < o.n; k++) {
+		size_t l = strlen(base) + 5;
+		if (!(o.path[k] = malloc(l)))
+			px_die(PX_EXIT_IO, "out of memory");
+		snprintf(o.path[k], l, "%s%s", base, ext[o.kind[k]]);
+	}
+	if (!px_write_files(o.n, o.path, write_one, &o, &err))
+		px_die_err(&err);
+	if (c->verbose)
+		for (int k = 0; k < o.n; k++)
+			px_warn("wrote %s", o.path[k]);
+	for (int k = 0; k < o.n; k++)
+		free(o.path[k]);
+	for (uint32_t k = 0; o.images && k < m->nmats; k++)
+		free(o.images[k]);
+	free(o.images);
+	free(o.sizes);
+	free(base);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	px_model m;
+	px_error err;
+	px_tidy_stats st;
+	px_cli_init(argc, argv, "convert");
+	parse(argc, argv, &c);
+	px_model_init(&m);
+	if (!load(&c, &m, &err))
+		px_die_err(&err);
+	/* .spg is clockwise-front; only the slider format already is */
+	if ((c.format != PX_MODEL_SLIDER) != c.flip)
+		px_model_reverse(&m);
+	if (c.scale != 1)
+		px_model_scale(&m, c.scale);
+	if (!px_model_tidy(&m, &st, &err))
+		px_die_err(&err);
+	if (c.verbose)
+		px_warn("%s: %u vertices, %u polygons, %u materials; merged %u vertices, dropped %u unused vertices "
+		        "and %u degenerate polygons, removed %u repeated corners",
+		        c.input ? c.input : "-", m.nverts, m.npolys, m.nmats, st.merged, st.unused, st.degenerate,
+		        st.repeats);
+	if (m.npolys == 0)
+		px_die(PX_EXIT_INPUT, "%s: the model has no polygons%s", c.input ? c.input : "-",
+		       st.degenerate ? " (all were degenerate)" : "");
+	write_outputs(&c, &m);
+	px_model_free(&m);
+	return 0;
+}
