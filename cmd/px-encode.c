@@ -1,7 +1,8 @@
 /*
- * px-encode - raster stream to image files: IRIS RGB, PNG or PPM series
- * (NAME.NNNNN.ext, serial = frame - 1), or one multi-image PPM stream on
- * standard output for netpbm tools.
+ * px-encode - raster stream to image files: series of IRIS RGB, PNG, PPM,
+ * PAM, BMP, JPEG or TIFF files (NAME.NNNNN.ext, serial = frame - 1), one
+ * animated GIF, or one stream on standard output (multi-image PPM or PAM
+ * for netpbm tools, YUV4MPEG2 for ffmpeg).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -11,53 +12,112 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "codecs.h"
+#include "dither.h"
 #include "frameimage.h"
 #include "image.h"
 #include "raster.h"
 #include "stream.h"
+#include "y4m.h"
 
 static const char usage[] =
-	"px-encode [-rgb NAME] [-png NAME] [-ppm NAME|-] [-16] [-alpha] [-g GAMMA] [-q] [-v] [STREAM]";
+	"px-encode [-rgb|-png|-ppm|-pam|-bmp|-jpeg|-tiff NAME]... [-ppm -|-pam -|-y4m -] [-gif FILE.gif]\n"
+	"          [-16] [-alpha] [-g GAMMA] [-dither] [-Q QUALITY] [-z none|lzw|deflate|packbits]\n"
+	"          [-gifpal local|global] [-delay CS] [-fps N[/D]] [-chroma 420|444] [-q] [-v] [STREAM]";
 
 #define MAX_OUT 16
+#define OUT_Y4M 100
+/* -gifpal global holds every frame (8-bit) until the end */
+#define GIF_HOLD_MAX ((size_t)1 << 30)
+
+/* What each output option writes and which sample kinds it can hold. */
+static const struct kind {
+	const char *opt, *what;
+	int fmt;
+	int series, tostdout, wide, alpha;   /* NAME.NNNNN.ext files, "-" allowed, -16, -alpha */
+} kinds[] = {
+	{ "-rgb", "IRIS RGB", PX_IMG_RGB, 1, 0, 1, 1 },
+	{ "-png", "PNG", PX_IMG_PNG, 1, 0, 1, 1 },
+	{ "-ppm", "PPM", PX_IMG_PPM, 1, 1, 1, 0 },
+	{ "-pam", "PAM", PX_IMG_PAM, 1, 1, 1, 1 },
+	{ "-bmp", "BMP", PX_IMG_BMP, 1, 0, 0, 1 },
+	{ "-jpeg", "JPEG", PX_IMG_JPEG, 1, 0, 0, 0 },
+	{ "-tiff", "TIFF", PX_IMG_TIFF, 1, 0, 1, 1 },
+	{ "-gif", "GIF", PX_IMG_GIF, 0, 0, 0, 1 },
+	{ "-y4m", "YUV4MPEG2", OUT_Y4M, 0, 1, 0, 0 },
+};
 
 struct output {
-	int fmt;            /* PX_IMG_RGB, PX_IMG_PNG, PX_IMG_PPM */
-	const char *name;   /* series name, or "-" for the PPM stream on stdout */
+	const struct kind *k;
+	const char *name;   /* series NAME, the GIF's file name, or "-" for standard output */
 };
 
 struct cmdline {
 	struct output out[MAX_OUT];
 	int nout;
-	int wide, alpha, quiet, verbose;
+	int wide, alpha, dither, quiet, verbose;
 	double gamma;
+	px_image_opts io;   /* JPEG quality (-Q), TIFF compression (-z) */
+	int gifglobal, delay, chroma;
+	long fps_num, fps_den;
 	const char *input;
 };
 
+static const struct kind *find_kind(const char *opt)
+{
+	for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
+		if (!strcmp(kinds[i].opt, opt))
+			return &kinds[i];
+	return NULL;
+}
+
+static int pick(const char *opt, const char *v, const char *const *names, int n)
+{
+	for (int i = 0; v && i < n; i++)
+		if (!strcmp(v, names[i]))
+			return i;
+	px_die(PX_EXIT_INPUT, "%s: unknown value '%s'", opt, v ? v : "");
+}
+
+/* Options into c; every exclusion is checked here, before any output. */
 static void parse(int argc, char **argv, struct cmdline *c)
 {
+	static const char *const zs[] = { "none", "lzw", "deflate", "packbits" };
+	static const char *const pals[] = { "local", "global" };
+	static const char *const chromas[] = { "420", "444" };
 	memset(c, 0, sizeof *c);
 	c->gamma = 1;
+	c->io.quality = 90;
+	c->delay = 4;
+	c->chroma = PX_Y4M_420;
+	c->fps_num = 30;
+	c->fps_den = 1;
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+		const struct kind *k;
+		long n;
 		if (px_cli_common(a, usage))
 			continue;
-		int fmt = !strcmp(a, "-rgb") ? PX_IMG_RGB : !strcmp(a, "-png") ? PX_IMG_PNG
-		          : !strcmp(a, "-ppm") ? PX_IMG_PPM : 0;
-		if (fmt) {
+		if ((k = find_kind(a))) {
 			if (!v || !*v)
-				px_die(PX_EXIT_INPUT, "%s needs a series NAME\nusage: %s", a, usage);
-			if (!strcmp(v, "-") && fmt != PX_IMG_PPM)
-				px_die(PX_EXIT_INPUT, "%s -: only -ppm can write to standard output", a);
+				px_die(PX_EXIT_INPUT, "%s needs a %s\nusage: %s", a, k->series ? "series NAME" :
+				       k->tostdout ? "'-' (standard output)" : "FILE name", usage);
+			if (!strcmp(v, "-") && !k->tostdout)
+				px_die(PX_EXIT_INPUT, "%s -: only -ppm, -pam and -y4m can write to standard output", a);
+			if (strcmp(v, "-") && !k->series && k->tostdout)
+				px_die(PX_EXIT_INPUT, "%s %s: %s writes to standard output only: give %s -", a, v,
+				       a, a);
 			if (c->nout == MAX_OUT)
 				px_die(PX_EXIT_INPUT, "more than %d outputs", MAX_OUT);
-			c->out[c->nout].fmt = fmt;
+			c->out[c->nout].k = k;
 			c->out[c->nout++].name = v;
 			i++;
 		} else if (!strcmp(a, "-16"))
 			c->wide = 1;
 		else if (!strcmp(a, "-alpha"))
 			c->alpha = 1;
+		else if (!strcmp(a, "-dither"))
+			c->dither = 1;
 		else if (!strcmp(a, "-q"))
 			c->quiet = 1;
 		else if (!strcmp(a, "-v"))
@@ -65,6 +125,31 @@ static void parse(int argc, char **argv, struct cmdline *c)
 		else if (!strcmp(a, "-g")) {
 			if (!v || !px_parse_double(v, &c->gamma) || !(c->gamma > 0))
 				px_die(PX_EXIT_INPUT, "-g: gamma must be a number above 0, not '%s'", v ? v : "");
+			i++;
+		} else if (!strcmp(a, "-Q")) {
+			if (!v || !px_parse_int(v, 1, 100, &n))
+				px_die(PX_EXIT_INPUT, "-Q: JPEG quality must be a whole number 1..100, not '%s'", v ? v : "");
+			c->io.quality = (int)n;
+			i++;
+		} else if (!strcmp(a, "-z")) {
+			c->io.compression = pick(a, v, zs, 4);
+			i++;
+		} else if (!strcmp(a, "-gifpal")) {
+			c->gifglobal = pick(a, v, pals, 2);
+			i++;
+		} else if (!strcmp(a, "-chroma")) {
+			c->chroma = pick(a, v, chromas, 2) ? PX_Y4M_444 : PX_Y4M_420;
+			i++;
+		} else if (!strcmp(a, "-delay")) {
+			if (!v || !px_parse_int(v, 0, 65535, &n))
+				px_die(PX_EXIT_INPUT, "-delay: centiseconds must be a whole number 0..65535, not '%s'",
+				       v ? v : "");
+			c->delay = (int)n;
+			i++;
+		} else if (!strcmp(a, "-fps")) {
+			if (!v || !px_y4m_parse_fps(v, &c->fps_num, &c->fps_den))
+				px_die(PX_EXIT_INPUT, "-fps: frame rate must be N or N/D (whole numbers 1..1000000), not '%s'",
+				       v ? v : "");
 			i++;
 		} else if (a[0] == '-' && a[1])
 			px_die(PX_EXIT_INPUT, "unknown option '%s'\nusage: %s", a, usage);
@@ -74,16 +159,179 @@ static void parse(int argc, char **argv, struct cmdline *c)
 			c->input = a;
 	}
 	if (!c->nout)
-		px_die(PX_EXIT_INPUT, "no output: give -rgb NAME, -png NAME or -ppm NAME (or -ppm - for stdout)");
-	int tostdout = 0;
-	for (int i = 0; i < c->nout; i++)
+		px_die(PX_EXIT_INPUT, "no output: give a series (-png NAME, ...), -gif FILE.gif, or -ppm -, -pam -, -y4m -");
+	int tostdout = 0, gifs = 0;
+	for (int i = 0; i < c->nout; i++) {
+		const struct kind *k = c->out[i].k;
 		tostdout += !strcmp(c->out[i].name, "-");
+		gifs += k->fmt == PX_IMG_GIF;
+		if (c->wide && !k->wide)
+			px_die(PX_EXIT_INPUT, "%s: %s cannot hold 16-bit samples; drop -16 or write %s in another run",
+			       k->opt, k->what, k->opt);
+		if (c->alpha && !k->alpha)
+			px_die(PX_EXIT_INPUT, "%s: %s has no alpha channel; drop -alpha%s", k->opt, k->what,
+			       k->fmt == PX_IMG_PPM ? " or use -pam" : " or write it in another run");
+	}
 	if (tostdout > 1)
-		px_die(PX_EXIT_INPUT, "-ppm - is given twice");
+		px_die(PX_EXIT_INPUT, "only one output can go to standard output");
+	if (gifs > 1)
+		px_die(PX_EXIT_INPUT, "-gif is given more than once");
 	if (tostdout && isatty(STDOUT_FILENO))
 		px_die(PX_EXIT_INPUT,
-		       "refusing to write images to a terminal; redirect -ppm - to a file or pipe it into a netpbm tool");
+		       "refusing to write images to a terminal; redirect standard output to a file or a pipe");
 }
+
+/* ---- the animated GIF: written as frames come (local palettes), or held
+ * and written at the end (one palette for all frames) ---- */
+
+typedef struct {
+	unsigned char *rgb, *opq;   /* 8-bit colour of each pixel; opq[i] 1 when A >= 1/2 (NULL without -alpha) */
+} held_frame;
+
+struct gif_state {
+	const char *path;
+	px_gif_anim *anim;          /* local: open from the first frame on */
+	int w, h, frames, anytrans;
+	held_frame *held;           /* global: every frame */
+	size_t held_bytes;
+	px_palette pal;
+};
+
+static struct gif_state *live_gif;
+
+/* A failed run (px_die and every other exit) leaves no GIF behind. */
+static void gif_cleanup(void)
+{
+	if (live_gif && live_gif->anim)
+		px_gif_anim_abort(live_gif->anim);
+	if (live_gif)
+		live_gif->anim = NULL;
+}
+
+/* img (8-bit, RGB or RGBA) as colour + opaque flags; the GIF writer's own
+ * transparency rule: 2 A >= maxval is opaque. */
+static int split(const px_image *img, held_frame *hf, px_error *err)
+{
+	size_t n = (size_t)img->w * (size_t)img->h;
+	int ch = img->channels;
+	hf->rgb = malloc(3 * n);
+	hf->opq = ch == 4 ? malloc(n) : NULL;
+	if (!hf->rgb || (ch == 4 && !hf->opq)) {
+		px_seterr(err, PX_EXIT_IO, "out of memory holding a %dx%d frame", img->w, img->h);
+		return 0;
+	}
+	for (size_t i = 0; i < n; i++) {
+		for (int k = 0; k < 3; k++)
+			hf->rgb[3 * i + (size_t)k] = (unsigned char)img->px[i * (size_t)ch + (size_t)k];
+		if (hf->opq)
+			hf->opq[i] = 2u * img->px[i * 4 + 3] >= img->maxval;
+	}
+	return 1;
+}
+
+static int gif_add(struct gif_state *g, const struct cmdline *c, int frame, const px_image *img, px_error *err)
+{
+	if (g->frames && (img->w != g->w || img->h != g->h)) {
+		px_seterr(err, PX_EXIT_INPUT, "%s: frame %d is %dx%d, the animation is %dx%d (its first frame fixes the size)",
+		          g->path, frame, img->w, img->h, g->w, g->h);
+		return 0;
+	}
+	g->w = img->w;
+	g->h = img->h;
+	if (!c->gifglobal) {
+		if (!g->anim && !(g->anim = px_gif_anim_begin(g->path, img->w, img->h, c->delay, 0, err)))
+			return 0;
+		if (!px_gif_anim_add(g->anim, img, err))
+			return 0;
+		g->frames++;
+		return 1;
+	}
+	size_t bytes = (size_t)img->w * (size_t)img->h * (img->channels == 4 ? 4 : 3);
+	if (g->held_bytes + bytes > GIF_HOLD_MAX) {
+		px_seterr(err, PX_EXIT_INPUT, "%s: -gifpal global holds every frame until the end, and frame %d "
+		          "passes the limit of %zu MiB; use -gifpal local", g->path, frame, GIF_HOLD_MAX >> 20);
+		return 0;
+	}
+	if (!g->pal.hist && !px_palette_init(&g->pal, err))
+		return 0;
+	held_frame *nh = realloc(g->held, (size_t)(g->frames + 1) * sizeof *nh);
+	if (!nh) {
+		px_seterr(err, PX_EXIT_IO, "out of memory holding frame %d", frame);
+		return 0;
+	}
+	g->held = nh;
+	held_frame *hf = &g->held[g->frames];
+	memset(hf, 0, sizeof *hf);
+	g->frames++;
+	g->held_bytes += bytes;
+	if (!split(img, hf, err) ||
+	    !px_palette_count(&g->pal, hf->rgb, hf->opq, (size_t)img->w * (size_t)img->h, err))
+		return 0;
+	for (size_t i = 0; hf->opq && i < (size_t)img->w * (size_t)img->h; i++)
+		g->anytrans |= !hf->opq[i];
+	return 1;
+}
+
+/* Write the held frames with one palette (global), or finish the file. */
+static int gif_finish(struct gif_state *g, const struct cmdline *c, px_error *err)
+{
+	if (!g->frames) {
+		px_seterr(err, PX_EXIT_INPUT, "%s: the stream has no frames, so there is no GIF", g->path);
+		return 0;
+	}
+	if (c->gifglobal) {
+		/* one transparent index is kept free when any frame needs it */
+		if (!px_palette_build(&g->pal, g->anytrans ? 255 : 256, err))
+			return 0;
+		if (!(g->anim = px_gif_anim_begin(g->path, g->w, g->h, c->delay, 0, err)))
+			return 0;
+		px_image img;
+		int ch = c->alpha ? 4 : 3;
+		if (!px_image_alloc(&img, g->w, g->h, ch, 255, err))
+			return 0;
+		size_t n = (size_t)g->w * (size_t)g->h;
+		for (int f = 0; f < g->frames; f++) {
+			held_frame *hf = &g->held[f];
+			px_palette_map(&g->pal, hf->rgb, n);
+			for (size_t i = 0; i < n; i++) {
+				for (int k = 0; k < 3; k++)
+					img.px[i * (size_t)ch + (size_t)k] = hf->rgb[3 * i + (size_t)k];
+				if (ch == 4)
+					img.px[i * 4 + 3] = hf->opq[i] ? 255 : 0;
+			}
+			/* at most 256 (255) colours: the writer's palette for the frame is
+			 * exactly the used part of the shared one */
+			if (!px_gif_anim_add(g->anim, &img, err)) {
+				px_image_free(&img);
+				return 0;
+			}
+			free(hf->rgb);
+			free(hf->opq);
+			hf->rgb = hf->opq = NULL;
+		}
+		px_image_free(&img);
+	}
+	px_gif_anim *a = g->anim;
+	g->anim = NULL;
+	return px_gif_anim_end(a, err);
+}
+
+static void gif_free(struct gif_state *g)
+{
+	for (int f = 0; g->held && f < g->frames; f++) {
+		free(g->held[f].rgb);
+		free(g->held[f].opq);
+	}
+	free(g->held);
+	px_palette_free(&g->pal);
+}
+
+/* ---- the frame loop ---- */
+
+struct sinks {
+	struct gif_state gif;
+	px_y4m y4m;
+};
 
 static double now(void)
 {
@@ -92,49 +340,62 @@ static double now(void)
 	return (double)t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-/* Write frame fr's raster r to every output; exits on failure. */
-static void encode(const struct cmdline *c, int frame, const px_raster *r)
+static int flush_stdout(int ok, px_error *err)
+{
+	if (ok && fflush(stdout) != 0) {
+		px_seterr(err, px_errno_status(errno), "stdout: write error: %s", strerror(errno));
+		return 0;
+	}
+	return ok;
+}
+
+/* Write frame `frame`'s raster r to every output; exits on failure. */
+static void encode(const struct cmdline *c, struct sinks *s, int frame, const px_raster *r)
 {
 	px_error err = { 0 };
-	px_image rgb = { 0 }, full = { 0 };
-	px_frameimage_opts o8 = { 255, 0, c->gamma };
-	px_frameimage_opts of = { c->wide ? 65535 : 255, c->alpha, c->gamma };
+	px_image img = { 0 };
+	px_frameimage_opts o = { c->wide ? 65535 : 255, c->alpha, c->gamma };
+	if (!px_frame_to_image_dither(r, &o, c->dither, &img, &err)) {
+		px_warn("frame %d: %s", frame, err.msg);
+		exit(err.status);
+	}
 	for (int i = 0; i < c->nout; i++) {
 		const struct output *out = &c->out[i];
-		int isppm = out->fmt == PX_IMG_PPM;
-		px_image *img = isppm ? &rgb : &full;
-		if (!img->px && !px_frame_to_image(r, isppm ? &o8 : &of, img, &err)) {
-			px_warn("frame %d: %s", frame, err.msg);
-			exit(err.status);
-		}
-		int ok;
-		if (!strcmp(out->name, "-")) {
-			ok = px_pnm_write(stdout, "stdout", img, 0, &err);
-			if (ok && fflush(stdout) != 0) {
-				px_seterr(&err, px_errno_status(errno), "stdout: write error: %s", strerror(errno));
-				ok = 0;
-			}
-		} else {
+		int fmt = out->k->fmt, ok;
+		if (fmt == PX_IMG_GIF)
+			ok = gif_add(&s->gif, c, frame, &img, &err);
+		else if (fmt == OUT_Y4M)
+			ok = flush_stdout(px_y4m_write(&s->y4m, &img, &err), &err);
+		else if (!strcmp(out->name, "-"))
+			ok = flush_stdout(px_pnm_write(stdout, "stdout", &img, fmt == PX_IMG_PAM, &err), &err);
+		else {
 			char path[4096];
 			int n = snprintf(path, sizeof path, "%s.%05d.%s", out->name, frame - 1,
-			                 px_image_format_ext(out->fmt));
+			                 px_image_format_ext(fmt));
 			if (n < 0 || (size_t)n >= sizeof path)
 				px_die(PX_EXIT_INPUT, "%s: series name too long", out->name);
-			ok = px_image_write(path, out->fmt, img, NULL, &err);
+			ok = px_image_write(path, fmt, &img, &c->io, &err);
 		}
 		if (!ok)
 			px_die_err(&err);
 	}
-	px_image_free(&rgb);
-	px_image_free(&full);
+	px_image_free(&img);
 }
 
 int main(int argc, char **argv)
 {
 	struct cmdline c;
+	struct sinks s;
 	px_error err = { 0 };
 	px_cli_init(argc, argv, "px-encode");
 	parse(argc, argv, &c);
+	memset(&s, 0, sizeof s);
+	for (int i = 0; i < c.nout; i++)
+		if (c.out[i].k->fmt == PX_IMG_GIF)
+			s.gif.path = c.out[i].name;
+	px_y4m_open(&s.y4m, stdout, "stdout", c.chroma, c.fps_num, c.fps_den);
+	live_gif = &s.gif;
+	atexit(gif_cleanup);
 	px_image_cleanup_on_signals();
 	px_reader *rd = px_reader_open(c.input, &err);
 	if (!rd)
@@ -152,7 +413,7 @@ int main(int argc, char **argv)
 		if (got == 0)
 			px_die(PX_EXIT_INPUT, "%s: frame %d has no raster: put px-raster before px-encode",
 			       px_reader_name(rd), fr.frame);
-		encode(&c, fr.frame, r);
+		encode(&c, &s, fr.frame, r);
 		px_raster_free(r);
 		frames++;
 		if (progress)
@@ -160,10 +421,13 @@ int main(int argc, char **argv)
 	}
 	if (k < 0)
 		px_die_err(&err);
+	if (s.gif.path && !gif_finish(&s.gif, &c, &err))
+		px_die_err(&err);
 	if (progress)
 		fputc('\n', stderr);
 	if (c.verbose)
 		px_warn("%d frame%s in %.3f s", frames, frames == 1 ? "" : "s", now() - t0);
+	gif_free(&s.gif);
 	px_frame_free(&fr);
 	px_reader_close(rd);
 	px_finish_stdout();

@@ -3,9 +3,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dither.h"
 #include "frameimage.h"
 
 unsigned px_frameimage_quantise(float v, double gamma, unsigned maxval)
+{
+	return px_frameimage_quantise_at(v, gamma, maxval, 0.5);
+}
+
+unsigned px_frameimage_quantise_at(float v, double gamma, unsigned maxval, double t)
 {
 	double d = v;
 	if (!(d > 0))       /* NaN and negatives */
@@ -14,7 +20,7 @@ unsigned px_frameimage_quantise(float v, double gamma, unsigned maxval)
 		d = 1;
 	if (gamma != 1)
 		d = pow(d, 1 / gamma);
-	double q = floor(d * maxval + 0.5);
+	double q = floor(d * maxval + t);
 	return q > maxval ? maxval : (unsigned)q;
 }
 
@@ -53,6 +59,12 @@ px_raster *px_raster_resolve(const px_raster *r, px_error *err)
 
 int px_frame_to_image(const px_raster *r, const px_frameimage_opts *o, px_image *img, px_error *err)
 {
+	return px_frame_to_image_dither(r, o, 0, img, err);
+}
+
+int px_frame_to_image_dither(const px_raster *r, const px_frameimage_opts *o, int dither, px_image *img,
+                             px_error *err)
+{
 	static const char *names[] = { "R", "G", "B", "A" };
 	img->px = NULL;
 	for (int c = 0; c < 3; c++)
@@ -82,11 +94,15 @@ int px_frame_to_image(const px_raster *r, const px_frameimage_opts *o, px_image 
 		const float *p = px_raster_plane(src, names[c]);
 		/* alpha is coverage, never gamma-corrected */
 		double g = c == 3 ? 1.0 : o->gamma;
+		int dith = dither && c < 3;
 		for (size_t i = 0; i < n; i++) {
 			double v = p ? p[i] : 1.0;
 			if (a && c < 3)
 				v = a[i] > 0 ? v / a[i] : 0;
-			img->px[i * (size_t)ch + (size_t)c] = (uint16_t)px_frameimage_quantise(v, g, o->maxval);
+			int x = (int)(i % (size_t)src->w), y = (int)(i / (size_t)src->w);
+			double t = dith ? px_dither_offset(x, y) : 0.5;
+			img->px[i * (size_t)ch + (size_t)c] =
+			        (uint16_t)px_frameimage_quantise_at((float)v, g, o->maxval, t);
 		}
 	}
 	px_raster_free(tmp);

@@ -2,7 +2,9 @@
  * frameimage.h - raster frames (float planes) to 8/16-bit images and back.
  *
  *   px_frameimage_quantise(v, gamma, maxval)   one sample: clamp, gamma, round half up
+ *   px_frameimage_quantise_at(v, gamma, maxval, t)   ... with rounding offset t (dithering)
  *   px_frame_to_image(r, opts, img, err)       R G B [A] planes -> px_image
+ *   px_frame_to_image_dither(r, opts, dither, img, err)   ... with ordered dithering (dither 1)
  *   px_image_to_raster(img, err)               px_image -> raster with R G B [A] planes
  *   px_raster_resolve(r, err)                  a samples x samples raster -> box-filtered output size
  *   px_raster_compare(a, b, clamp, st, err)    RMS / max / count of differences per channel
@@ -25,10 +27,18 @@ typedef struct {
 /* v clamped to [0,1] (NaN -> 0), raised to 1/gamma, then
  * floor(v * maxval + 0.5). */
 unsigned px_frameimage_quantise(float v, double gamma, unsigned maxval);
+/* The same with floor(v * maxval + t), t in [0,1): t = 0.5 rounds half
+ * up, px_dither_offset(x, y) dithers. */
+unsigned px_frameimage_quantise_at(float v, double gamma, unsigned maxval, double t);
 
 /* Convert r to an RGB or RGBA image of r->w/samples x r->h/samples
  * pixels. Fails (PX_EXIT_INPUT) when r lacks an R, G or B plane. */
 int px_frame_to_image(const px_raster *r, const px_frameimage_opts *o, px_image *img, px_error *err);
+/* The same; with dither 1 the colour channels (never A) of pixel (x, y),
+ * (0,0) at the top left of the output, round with px_dither_offset(x, y)
+ * (dither.h) instead of 0.5. */
+int px_frame_to_image_dither(const px_raster *r, const px_frameimage_opts *o, int dither, px_image *img,
+                             px_error *err);
 
 /* A new raster (samples 1) with planes R G B and, when img has alpha,
  * A; each value is sample / maxval. Grey images give R = G = B. */

@@ -1,5 +1,5 @@
 # tests: px-encode
-# requires: px-pattern sgitopnm pngtopam pamtopnm pnmtoplainpnm pamfile pnmtopng python3
+# requires: px-pattern sgitopnm pngtopam pamtopnm pnmtoplainpnm pamfile pnmtopng bmptopnm jpegtopnm tifftopnm giftopnm pamchannel pamdepth python3
 load helper
 
 # ramp_expect W H N FRAME MAXVAL [GAMMA] [cR cG cB]: the samples px-encode
@@ -187,7 +187,7 @@ PY
 	run --separate-stderr px-encode s.pxs
 	fails_with 1 "no output"
 	run --separate-stderr px-encode -png - s.pxs
-	fails_with 1 "only -ppm can write to standard output"
+	fails_with 1 "only -ppm, -pam and -y4m can write to standard output"
 	run --separate-stderr px-encode -png x -g 0 s.pxs
 	fails_with 1 "gamma must be a number above 0"
 	run --separate-stderr px-encode -png x -zap s.pxs
@@ -224,4 +224,520 @@ PY
 	[[ "$output" == usage:* ]]
 	run px-encode --version
 	[[ "$output" == "px-encode (pixcon) "* ]]
+}
+
+# ---- the series writers added for issue 4 ----
+
+# ppm_of FILE: the file's first image as netpbm, by the matching netpbm
+# converter (an independent reader)
+ppm_of() {
+	case "$1" in
+	*.bmp) bmptopnm "$1" 2>/dev/null ;;
+	*.jpg) jpegtopnm "$1" 2>/dev/null ;;
+	*.tif) tifftopnm -byrow "$1" 2>/dev/null ;;  # -byrow keeps 16 bits
+	*.pam) pamtopnm "$1" ;;
+	esac
+}
+
+@test "px-encode -bmp -tiff -pam: series read back by bmptopnm, tifftopnm, pamtopnm match the formula" {
+	px-pattern -x 8 -y 6 -n 3 | px-encode -bmp b -tiff t -pam p
+	[ "$(ls)" = "$(printf '%s\n' b.0000{0,1,2}.bmp p.0000{0,1,2}.pam t.0000{0,1,2}.tif)" ]
+	for f in 1 2 3; do
+		for x in b.0000$((f - 1)).bmp t.0000$((f - 1)).tif p.0000$((f - 1)).pam; do
+			ppm_of "$x" | samples > got
+			diff got <({ echo 8; echo 6; echo 255; ramp_expect 8 6 3 $f 255; })
+		done
+	done
+	pamfile p.00000.pam | grep -q 'PAM, 8 by 6 by 3 maxval 255'
+	bmptopnm b.00000.bmp 2>&1 >/dev/null | grep -q '8x6x24'
+}
+
+@test "px-encode -tiff -z: every compression reads back exactly" {
+	px-pattern -x 40 -y 30 -k checker -s 5 | px-encode -tiff none -z none
+	for z in lzw deflate packbits; do
+		px-pattern -x 40 -y 30 -k checker -s 5 | px-encode -tiff $z -z $z
+		ppm_of $z.00000.tif | samples > got
+		awk 'BEGIN { print 40; print 30; print 255;
+			for (y = 0; y < 30; y++) for (x = 0; x < 40; x++) { on = (int(x / 5) + int(y / 5)) % 2 == 0; for (c = 0; c < 3; c++) print on * 255 } }' > want
+		diff got want
+	done
+	# compressed files are smaller than the uncompressed one
+	for z in lzw deflate packbits; do
+		[ "$(stat -c %s $z.00000.tif)" -lt "$(stat -c %s none.00000.tif)" ]
+	done
+}
+
+@test "px-encode -16: TIFF, PAM and PPM hold 16-bit samples" {
+	px-pattern -x 8 -y 6 -n 2 | px-encode -16 -tiff t -pam p -ppm q
+	for x in t.00001.tif p.00001.pam q.00001.ppm; do
+		case $x in *.ppm) cat $x ;; *) ppm_of $x ;; esac | samples > got
+		diff got <({ echo 8; echo 6; echo 65535; ramp_expect 8 6 2 2 65535; })
+	done
+	pamfile q.00001.ppm | grep -q 'maxval 65535'
+}
+
+# alpha_expect: for px-pattern -x 4 -y 2 -a 0.25, the unassociated colour
+# (R = (x+0.5)/4, G = (y+0.5)/2, B = 1/2) as 8-bit samples
+alpha_expect() {
+	for g in 64 191; do for r in 32 96 159 223; do printf '%s\n' $r $g 128; done; done
+}
+
+@test "px-encode -alpha: TIFF and PAM keep coverage, BMP is 32-bit" {
+	px-pattern -x 4 -y 2 -a 0.25 | px-encode -alpha -tiff t -pam p -bmp b
+	# TIFF: tifftopnm gives the colour and the alpha plane separately
+	tifftopnm -byrow -alphaout=a.pgm t.00000.tif 2>/dev/null | samples > got
+	diff got <(printf '4\n2\n255\n'; alpha_expect)
+	samples < a.pgm > got
+	diff got <(printf '4\n2\n255\n'; for i in 1 2 3 4 5 6 7 8; do echo 64; done)
+	# PAM: RGB_ALPHA, channel 3 is coverage
+	pamfile p.00000.pam | grep -q 'by 4 maxval 255'
+	pamfile p.00000.pam | grep -q 'RGB_ALPHA'
+	pamchannel -infile=p.00000.pam -tupletype=GRAYSCALE 3 | samples > got
+	diff got <(printf '4\n2\n255\n'; for i in 1 2 3 4 5 6 7 8; do echo 64; done)
+	pamchannel -infile=p.00000.pam -tupletype=RGB 0 1 2 | samples > got
+	diff got <(printf '4\n2\n255\n'; alpha_expect)
+	# BMP: netpbm's bmptopnm has no alpha output; read the 32-bit BGRA
+	# bitfields file by its documented layout instead
+	python3 - b.00000.bmp > got <<'PY'
+import struct, sys
+d = open(sys.argv[1], 'rb').read()
+off, = struct.unpack_from('<I', d, 10)
+hs, w, h, planes, bpp, comp = struct.unpack_from('<IiiHHI', d, 14)
+masks = struct.unpack_from('<4I', d, 54)
+assert bpp == 32 and comp == 3 and masks == (0xff0000, 0xff00, 0xff, 0xff000000), (bpp, comp, masks)
+print(w); print(abs(h)); print(255)
+for y in range(abs(h)):
+    row = (abs(h) - 1 - y) if h > 0 else y
+    for x in range(w):
+        b, g, r, a = d[off + row * w * 4 + 4 * x: off + row * w * 4 + 4 * x + 4]
+        print(r); print(g); print(b); print(a)
+PY
+	diff got <(printf '4\n2\n255\n'; alpha_expect | paste -d' ' - - - | sed 's/$/ 64/' | tr ' ' '\n')
+}
+
+@test "px-encode -jpeg: a smooth ramp reads back within a mean error of 2/255" {
+	# JPEG is lossy: the DCT quantisation at the default quality 90 moves
+	# samples of a smooth ramp by a few code values at most, so the test
+	# bounds the mean absolute error over all samples (< 2 of 255) and the
+	# largest one (< 16), against the ramp formula
+	px-pattern -x 64 -y 48 -n 2 | px-encode -jpeg j
+	[ -f j.00000.jpg ] && [ -f j.00001.jpg ]
+	ppm_of j.00001.jpg | samples > got
+	ramp_expect 64 48 2 2 255 > want
+	head -3 got | tr '\n' ' ' | grep -qx '64 48 255 '
+	tail -n +4 got | paste - want | awk '{ d = $1 - $2; if (d < 0) d = -d; s += d; if (d > m) m = d; n++ }
+		END { printf "mean %.3f max %d over %d\n", s / n, m, n; exit !(n == 64 * 48 * 3 && s / n < 2 && m < 16) }'
+}
+
+@test "px-encode -Q: quality changes the JPEG, -q stays quiet" {
+	px-pattern -x 64 -y 48 -k checker | px-encode -jpeg lo -Q 5
+	px-pattern -x 64 -y 48 -k checker | px-encode -jpeg hi -Q 100 -q
+	[ "$(stat -c %s lo.00000.jpg)" -lt "$(stat -c %s hi.00000.jpg)" ]
+	# at quality 100 the sharp checker is far closer to 0/255 than at 5
+	for q in lo hi; do
+		ppm_of $q.00000.jpg | samples | tail -n +4 > $q.txt
+	done
+	awk 'BEGIN { for (y = 0; y < 48; y++) for (x = 0; x < 64; x++) { on = (int(x / 8) + int(y / 8)) % 2 == 0; for (c = 0; c < 3; c++) print on * 255 } }' > want
+	lo=$(paste lo.txt want | awk '{ d = $1 - $2; s += d < 0 ? -d : d } END { print int(s / NR * 100) }')
+	hi=$(paste hi.txt want | awk '{ d = $1 - $2; s += d < 0 ? -d : d } END { print int(s / NR * 100) }')
+	[ "$hi" -lt 100 ]
+	[ "$hi" -lt "$lo" ]
+}
+
+@test "px-encode -pam -: one multi-image PAM stream on stdout" {
+	px-pattern -x 8 -y 6 -n 3 -a 0.25 | px-encode -pam - -alpha > all.pam
+	[ "$(pamfile -allimages all.pam | grep -c 'PAM, 8 by 6 by 4 maxval 255')" = 3 ]
+	python3 -c 'import sys; d = open("all.pam","rb").read(); n = len(d) // 3; sys.stdout.buffer.write(d[2*n:])' > third.pam
+	pamchannel -infile=third.pam -tupletype=RGB 0 1 2 | samples > got
+	# unassociated colour of frame 3 of 3: B = 3/4
+	awk 'BEGIN { print 8; print 6; print 255; for (y = 0; y < 6; y++) for (x = 0; x < 8; x++) {
+		print int((x + 0.5) / 8 * 255 + 0.5); print int((y + 0.5) / 6 * 255 + 0.5); print int(0.75 * 255 + 0.5) } }' > want
+	diff got want
+}
+
+# ---- the animated GIF ----
+
+# gif_blocks FILE: "delay D" per graphics control extension and "loop N"
+# for the NETSCAPE2.0 block, parsed from the GIF89a layout
+gif_blocks() {
+	python3 - "$1" <<'PY'
+import sys
+d = open(sys.argv[1], 'rb').read()
+assert d[:6] == b'GIF89a'
+w, h, flags = d[6] | d[7] << 8, d[8] | d[9] << 8, d[10]
+print('screen %dx%d global-table %d' % (w, h, flags >> 7))
+i = 13 + (3 << ((flags & 7) + 1) if flags & 0x80 else 0)
+def skip(i):
+    while d[i]: i += d[i] + 1
+    return i + 1
+while d[i] != 0x3b:
+    if d[i] == 0x21:
+        label = d[i + 1]
+        if label == 0xf9:
+            print('delay %d' % (d[i + 4] | d[i + 5] << 8))
+        if label == 0xff and d[i + 3:i + 14] == b'NETSCAPE2.0':
+            print('loop %d' % (d[i + 16] | d[i + 17] << 8))
+        i = skip(i + 2)
+    elif d[i] == 0x2c:
+        f = d[i + 9]
+        print('image local-table %d' % (f >> 7))
+        i += 10 + (3 << ((f & 7) + 1) if f & 0x80 else 0)
+        i = skip(i + 1)
+    else:
+        raise SystemExit('bad block %x at %d' % (d[i], i))
+PY
+}
+
+@test "px-encode -gif: an animated GIF, every frame read back by giftopnm -image=N" {
+	px-pattern -x 8 -y 6 -n 3 | px-encode -gif a.gif
+	[ "$(ls -A)" = a.gif ]
+	for f in 1 2 3; do
+		giftopnm -image=$f a.gif | samples > got
+		diff got <({ echo 8; echo 6; echo 255; ramp_expect 8 6 3 $f 255; })
+	done
+	# three frames, 4 cs each (the default), looping forever
+	gif_blocks a.gif > blocks
+	[ "$(grep -c '^image' blocks)" = 3 ]
+	[ "$(grep -c '^delay 4$' blocks)" = 3 ]
+	grep -qx 'loop 0' blocks
+	grep -qx 'screen 8x6 global-table 0' blocks
+}
+
+@test "px-encode -gif -delay: centiseconds per frame" {
+	px-pattern -x 4 -y 4 -n 2 | px-encode -gif d.gif -delay 25
+	[ "$(gif_blocks d.gif | grep -c '^delay 25$')" = 2 ]
+}
+
+# colours FILE N: the number of distinct colours over the N frames of a GIF
+colours() {
+	for f in $(seq "$2"); do giftopnm -image=$f "$1" | pnmtoplainpnm | tail -n +4; done |
+		tr -s ' \n' '\n\n' | sed '/^$/d' | paste -d, - - - | sort -u | wc -l
+}
+
+@test "px-encode -gifpal: local palettes are exact per frame, a global one is shared by all" {
+	# each 16x16 ramp frame has 256 colours (16 R x 16 G, B per frame), so a
+	# palette per frame is exact; the 4 frames together have 1024
+	px-pattern -x 16 -y 16 -n 4 | px-encode -gif l.gif
+	px-pattern -x 16 -y 16 -n 4 | px-encode -gif g.gif -gifpal global
+	for f in 1 2 3 4; do
+		giftopnm -image=$f l.gif | samples > got
+		diff got <({ echo 16; echo 16; echo 255; ramp_expect 16 16 4 $f 255; })
+	done
+	[ "$(colours l.gif 4)" = 1024 ]
+	# the global palette: at most 256 colours over the whole animation,
+	# and every sample within a median-cut box of the truth
+	[ "$(colours g.gif 4)" -le 256 ]
+	for f in 1 2 3 4; do
+		giftopnm -image=$f g.gif | samples | tail -n +4 > got
+		ramp_expect 16 16 4 $f 255 | paste got - | awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > m) m = d; s += d }
+			END { exit !(m <= 64 && s / NR < 16) }'
+	done
+	# with at most 256 colours in all, the global palette is exact too
+	px-pattern -x 8 -y 6 -n 3 | px-encode -gif e.gif -gifpal global
+	for f in 1 2 3; do
+		giftopnm -image=$f e.gif | samples > got
+		diff got <({ echo 8; echo 6; echo 255; ramp_expect 8 6 3 $f 255; })
+	done
+}
+
+@test "px-encode -gif -alpha: coverage below 1/2 is transparent" {
+	px-pattern -x 4 -y 4 -n 2 -a 0.25 | px-encode -gif t.gif -alpha
+	px-pattern -x 4 -y 4 -n 2 -a 0.75 | px-encode -gif o.gif -alpha -gifpal global
+	giftopnm -image=2 -alphaout=ta.pgm t.gif > /dev/null
+	giftopnm -image=2 -alphaout=oa.pgm o.gif > /dev/null
+	# the masks are PBM (black = transparent); as PGM 0 and 255
+	pamdepth 255 ta.pgm 2>/dev/null | samples | tail -n +4 | sort -u > got
+	[ "$(cat got)" = 0 ]
+	pamdepth 255 oa.pgm 2>/dev/null | samples | tail -n +4 | sort -u > got
+	[ "$(cat got)" = 255 ]
+	# the opaque pixels carry the unassociated colour
+	giftopnm -image=2 o.gif | samples > got
+	awk 'BEGIN { print 4; print 4; print 255; for (y = 0; y < 4; y++) for (x = 0; x < 4; x++) {
+		print int((x + 0.5) / 4 * 255 + 0.5); print int((y + 0.5) / 4 * 255 + 0.5); print int(2 / 3 * 255 + 0.5) } }' > want
+	diff got want
+}
+
+# splice A B OUT: a two-frame stream: A's frame 1, then B's frame 1 as frame 2
+splice() {
+	python3 - "$1" "$2" "$3" <<'PY'
+import struct, sys, zlib
+def recs(d):
+    i = d.index(b'FRAM' + struct.pack('<I', 4))
+    head, out = d[:i], []
+    while i < len(d):
+        t, n = d[i:i + 4], struct.unpack_from('<I', d, i + 4)[0]
+        out.append((t, d[i + 8:i + 8 + n])); i += 12 + n
+    return head, out
+def rec(t, p): h = t + struct.pack('<I', len(p)); return h + p + struct.pack('<I', zlib.crc32(h + p))
+ha, ra = recs(open(sys.argv[1], 'rb').read())
+hb, rb = recs(open(sys.argv[2], 'rb').read())
+out = ha + b''.join(rec(t, p) for t, p in ra if t != b'END ')
+for t, p in rb:
+    if t in (b'FRAM', b'FEND'): p = struct.pack('<I', 2)
+    if t != b'END ': out += rec(t, p)
+out += rec(b'END ', struct.pack('<I', 2))
+open(sys.argv[3], 'wb').write(out)
+PY
+}
+
+@test "px-encode -gif: a frame of another size is an error, and no GIF is left" {
+	px-pattern -x 8 -y 6 > a.pxs
+	px-pattern -x 4 -y 4 > b.pxs
+	splice a.pxs b.pxs ab.pxs
+	# the spliced stream is valid: a PNG series takes both sizes
+	px-encode -png s ab.pxs
+	pngtopam s.00001.png | pamfile | grep -q '4 by 4'
+	for pal in local global; do
+		run --separate-stderr px-encode -gif x.gif -gifpal $pal ab.pxs
+		fails_with 1 "x.gif: frame 2 is 4x4, the animation is 8x6"
+		[ -z "$(ls -A | grep -E '^(x\.gif|\.px-)')" ]
+	done
+}
+
+@test "px-encode -gif: a truncated stream leaves no GIF" {
+	px-pattern -x 16 -y 16 -n 3 > s.pxs
+	head -c $(( $(stat -c %s s.pxs) - 100 )) s.pxs > cut.pxs
+	run --separate-stderr px-encode -gif t.gif cut.pxs
+	fails_with 1 "truncated"
+	[ -z "$(ls -A | grep -E '^(t\.gif|\.px-)')" ]
+}
+
+# ---- YUV4MPEG2 ----
+
+# y4m_check FILE W H N CHROMA: parse the YUV4MPEG2 file by its published
+# layout and compare every plane with BT.601 limited range computed here
+# from px-pattern's ramp formula (8-bit R'G'B' first, as px-encode(1) says)
+y4m_check() {
+	python3 - "$@" <<'PY'
+import math, sys
+path, W, H, N, C = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+d = open(path, 'rb').read()
+nl = d.index(b'\n')
+hdr = d[:nl].decode().split()
+want = ['YUV4MPEG2', 'W%d' % W, 'H%d' % H, 'F30:1', 'Ip', 'A1:1', 'C' + C, 'XCOLORRANGE=LIMITED']
+assert hdr == want, hdr
+import struct
+q = lambda v: int(math.floor(v + 0.5))
+# px-pattern stores its double-precision values as 32-bit floats
+f32 = lambda v: struct.unpack('f', struct.pack('f', v))[0]
+rnd = lambda v: min(255, max(0, q(v)))
+cw, ch = (W, H) if C == '444' else ((W + 1) // 2, (H + 1) // 2)
+i = nl + 1
+for f in range(1, N + 1):
+    assert d[i:i + 6] == b'FRAME\n', (f, d[i:i + 6]); i += 6
+    Y, Cb, Cr = [], {}, {}
+    for y in range(H):
+        for x in range(W):
+            r, g, b = (q(f32((x + .5) / W) * 255) / 255, q(f32((y + .5) / H) * 255) / 255, q(f32(f / (N + 1)) * 255) / 255)
+            y1 = .299 * r + .587 * g + .114 * b
+            Y.append(rnd(16 + 219 * y1))
+            Cb[x, y] = 128 + 224 * (b - y1) / 1.772
+            Cr[x, y] = 128 + 224 * (r - y1) / 1.402
+    def sub(P):
+        if C == '444': return [rnd(P[x, y]) for y in range(H) for x in range(W)]
+        out = []
+        for cy in range(ch):
+            for cx in range(cw):
+                v = [P[x, y] for y in (2 * cy, 2 * cy + 1) for x in (2 * cx, 2 * cx + 1) if x < W and y < H]
+                out.append(rnd(sum(v) / len(v)))
+        return out
+    for name, want, n in (('Y', Y, W * H), ('Cb', sub(Cb), cw * ch), ('Cr', sub(Cr), cw * ch)):
+        got = list(d[i:i + n]); i += n
+        assert got == want, (f, name, got[:8], want[:8])
+assert i == len(d), (i, len(d))
+print('ok')
+PY
+}
+
+@test "px-encode -y4m -: C420jpeg by default, planes match BT.601 limited range" {
+	px-pattern -x 8 -y 6 -n 3 | px-encode -y4m - > a.y4m
+	y4m_check a.y4m 8 6 3 420jpeg
+	# odd sizes round the chroma planes up
+	px-pattern -x 7 -y 5 -n 2 | px-encode -y4m - > o.y4m
+	y4m_check o.y4m 7 5 2 420jpeg
+}
+
+@test "px-encode -y4m - -chroma 444 -fps: full chroma and the frame rate" {
+	px-pattern -x 8 -y 6 -n 2 | px-encode -y4m - -chroma 444 > a.y4m
+	y4m_check a.y4m 8 6 2 444
+	px-pattern -x 2 -y 2 | px-encode -y4m - -fps 30000/1001 | head -1 | grep -q ' F30000:1001 '
+	px-pattern -x 2 -y 2 | px-encode -y4m - -fps 25 | head -1 | grep -q ' F25:1 '
+}
+
+@test "px-encode -y4m -: a frame of another size is an error" {
+	px-pattern -x 8 -y 6 > a.pxs
+	px-pattern -x 4 -y 4 > b.pxs
+	splice a.pxs b.pxs ab.pxs
+	run bash -c 'px-encode -y4m - ab.pxs 2>err > out.y4m'
+	[ "$status" -eq 1 ]
+	grep -q 'frame 2 is 4x4, but the YUV4MPEG2 stream is 8x6' err
+	# the first frame went out whole before the second was seen
+	[ "$(stat -c %s out.y4m)" -eq $(( $(head -1 out.y4m | wc -c) + 6 + 48 + 2 * 12 )) ]
+}
+
+@test "px-encode -y4m - | ffmpeg -i -: the man page's recipe" {
+	command -v ffmpeg >/dev/null || skip "ffmpeg is not installed"
+	px-pattern -x 32 -y 24 -n 5 | px-encode -y4m - | ffmpeg -v error -i - -f rawvideo -pix_fmt rgb24 out.rgb
+	# 5 frames of 32x24 RGB came through; the chroma is subsampled and
+	# converted twice, so compare within a tolerance
+	[ "$(stat -c %s out.rgb)" -eq $((5 * 32 * 24 * 3)) ]
+	python3 - <<'PY'
+d = open('out.rgb', 'rb').read()
+err = 0
+for f in range(5):
+    for y in range(24):
+        for x in range(32):
+            want = ((x + .5) / 32 * 255, (y + .5) / 24 * 255, (f + 1) / 6 * 255)
+            got = d[((f * 24 + y) * 32 + x) * 3:][:3]
+            err += sum(abs(a - b) for a, b in zip(got, want))
+assert err / (5 * 32 * 24 * 3) < 6, err
+PY
+	px-pattern -x 32 -y 24 -n 5 | px-encode -y4m - | ffmpeg -v error -i - out.mp4 || skip "this ffmpeg has no mp4 encoder"
+	[ -s out.mp4 ]
+}
+
+# ---- dithering ----
+
+# mean_of: the mean of the samples of a netpbm image on stdin
+mean_of() {
+	samples | tail -n +4 | awk '{ s += $1 } END { printf "%.6f\n", s / NR }'
+}
+
+@test "px-encode -dither: a flat area averages to the true value, without it nothing changes" {
+	# the value (K + F)/255 as stored (a 32-bit float), times 255; an 8x8
+	# ordered dither gives floor(v + t) with 64 offsets t = (i + 0.5)/64,
+	# so a flat 64x64 area averages to v within 1/64
+	for kf in 100.5 100.25 37.75 200.5; do
+		v=$(python3 -c "import struct; print(repr(struct.unpack('f', struct.pack('f', $kf / 255))[0]))")
+		px-pattern -x 64 -y 64 -k solid -c $v $v $v > s.pxs
+		px-encode -ppm - -dither s.pxs | mean_of > dm
+		px-encode -ppm - s.pxs > plain.ppm
+		python3 -c "import sys; m = float(open('dm').read()); t = $v * 255; sys.exit(not abs(m - t) < 1 / 64 + 1e-6)"
+		# without -dither: every sample is the rounded value
+		samples < plain.ppm | tail -n +4 | sort -u > got
+		[ "$(cat got)" = "$(python3 -c "import math; print(math.floor($v * 255 + 0.5))")" ]
+		# with it: only the two neighbours of the value occur
+		px-encode -ppm - -dither s.pxs | samples | tail -n +4 | sort -u | tr '\n' ' ' > got
+		[ "$(cat got)" = "$(python3 -c "import math; k = math.floor($v * 255); print(k, k + 1, '')")" ]
+	done
+}
+
+@test "px-encode -dither: a ramp stays within one step, averages right, and is deterministic" {
+	px-pattern -x 64 -y 64 -n 1 -c 0.1 0.1 0.1 > r.pxs
+	px-encode -ppm - -dither r.pxs > d1.ppm
+	px-encode -ppm - -dither r.pxs > d2.ppm
+	cmp d1.ppm d2.ppm
+	# without -dither the ramp is the round-half-up formula, unchanged
+	px-encode -ppm - r.pxs | samples > got
+	diff got <({ echo 64; echo 64; echo 255; ramp_expect 64 64 1 1 255 1 0.1 0.1 0.1; })
+	# with it each sample is floor(v) or floor(v) + 1 of its true v, and each
+	# 8x8 tile's mean is within 1/4 step of the mean of v (the R ramp
+	# changes by 0.4 steps over a tile)
+	samples < d1.ppm | tail -n +4 > d.txt
+	awk 'BEGIN { for (y = 0; y < 64; y++) for (x = 0; x < 64; x++) {
+		print 0.1 * (x + 0.5) / 64 * 255; print 0.1 * (y + 0.5) / 64 * 255; print 0.1 * 0.5 * 255 } }' > v.txt
+	paste d.txt v.txt | awk '{ i = NR - 1; p = int(i / 3); c = i % 3; x = p % 64; y = int(p / 64);
+		f = int($2); if ($1 != f && $1 != f + 1) bad++
+		k = c " " int(x / 8) " " int(y / 8); gd[k] += $1; gv[k] += $2 }
+		END { for (k in gd) { e = (gd[k] - gv[k]) / 64; if (e < 0) e = -e; if (e > 0.25) bad++ }; exit bad > 0 }'
+	# -dither is a change: the dithered ramp differs from the plain one
+	! cmp -s d1.ppm <(px-encode -ppm - r.pxs)
+}
+
+# ---- errors ----
+
+@test "px-encode: a combination a format cannot hold is a usage error" {
+	px-pattern -x 2 -y 2 > s.pxs
+	run --separate-stderr px-encode -16 -jpeg j s.pxs
+	fails_with 1 "-jpeg: JPEG cannot hold 16-bit samples"
+	run --separate-stderr px-encode -alpha -jpeg j s.pxs
+	fails_with 1 "-jpeg: JPEG has no alpha channel"
+	run --separate-stderr px-encode -16 -bmp b s.pxs
+	fails_with 1 "-bmp: BMP cannot hold 16-bit samples"
+	run --separate-stderr px-encode -16 -gif g.gif s.pxs
+	fails_with 1 "-gif: GIF cannot hold 16-bit samples"
+	run --separate-stderr px-encode -alpha -ppm p s.pxs
+	fails_with 1 "-ppm: PPM has no alpha channel; drop -alpha or use -pam"
+	run --separate-stderr px-encode -16 -png p -y4m - s.pxs
+	fails_with 1 "-y4m: YUV4MPEG2 cannot hold 16-bit samples"
+	run --separate-stderr px-encode -alpha -y4m - s.pxs
+	fails_with 1 "-y4m: YUV4MPEG2 has no alpha channel"
+	[ -z "$(ls -A | grep -Ev '^(s\.pxs|separate-stderr-.*)$')" ]
+}
+
+@test "px-encode: usage errors of the new options" {
+	px-pattern -x 2 -y 2 > s.pxs
+	run --separate-stderr px-encode -y4m out.y4m s.pxs
+	fails_with 1 "-y4m writes to standard output only: give -y4m -"
+	run --separate-stderr px-encode -gif - s.pxs
+	fails_with 1 "-gif -: only -ppm, -pam and -y4m can write to standard output"
+	run --separate-stderr px-encode -gif a.gif -gif b.gif s.pxs
+	fails_with 1 "-gif is given more than once"
+	run --separate-stderr px-encode -ppm - -y4m - s.pxs
+	fails_with 1 "only one output can go to standard output"
+	for q in 0 101 9x ''; do
+		run --separate-stderr px-encode -jpeg j -Q "$q" s.pxs
+		fails_with 1 "-Q: JPEG quality must be a whole number 1..100, not '$q'"
+	done
+	run --separate-stderr px-encode -tiff t -z zip s.pxs
+	fails_with 1 "-z: unknown value 'zip'"
+	run --separate-stderr px-encode -gif g.gif -gifpal best s.pxs
+	fails_with 1 "-gifpal: unknown value 'best'"
+	run --separate-stderr px-encode -gif g.gif -delay -1 s.pxs
+	fails_with 1 "-delay: centiseconds must be a whole number 0..65535, not '-1'"
+	for r in 0 x 30/0 1.5; do
+		run --separate-stderr px-encode -y4m - -fps $r s.pxs
+		fails_with 1 "-fps: frame rate must be N or N/D"
+	done
+	run --separate-stderr px-encode -y4m - -chroma 422 s.pxs
+	fails_with 1 "-chroma: unknown value '422'"
+	run --separate-stderr px-encode -bmp
+	fails_with 1 "-bmp needs a series NAME"
+	[ -z "$(ls -A | grep -Ev '^(s\.pxs|separate-stderr-.*)$')" ]
+}
+
+@test "px-encode: a series or GIF under a regular file is exit 2, nothing left" {
+	px-pattern -x 4 -y 4 > s.pxs
+	touch plain
+	for o in -bmp -jpeg -tiff -pam -ppm -rgb; do
+		run --separate-stderr px-encode $o plain/x s.pxs
+		fails_with 2 "plain/x.00000."
+		[[ "$stderr" == *"cannot create a temporary file: Not a directory"* ]]
+	done
+	run --separate-stderr px-encode -gif plain/x.gif s.pxs
+	fails_with 2 "plain/x.gif: cannot create a temporary file: Not a directory"
+	[ -z "$(ls -A | grep -Ev '^(plain|s\.pxs|separate-stderr-.*)$')" ]
+}
+
+@test "px-encode -pam - and -y4m -: a full disk is exit 2" {
+	[ -w /dev/full ] || skip "no /dev/full"
+	for o in -pam -y4m; do
+		run bash -c "px-pattern -x 64 -y 64 -n 2 | px-encode $o - > /dev/full"
+		[ "$status" -eq 2 ]
+		[[ "$output" == *"stdout: write error: No space left on device"* ]]
+	done
+}
+
+@test "px-encode -y4m -: a closed pipe ends quietly" {
+	run bash -c 'set -o pipefail; px-pattern -x 256 -y 256 -n 20 | px-encode -y4m - | head -c 10 > /dev/null'
+	[ "$status" -eq 0 ]
+}
+
+@test "px-encode -dither: the offsets follow the 8x8 Bayer matrix" {
+	# a flat (K + 1/2)/255: a pixel rounds up exactly where the Bayer index
+	# is 32 or more, t = (index + 0.5)/64 >= 1/2; the matrix as published
+	# (Bayer 1973), tiled from the top-left pixel
+	v=$(python3 -c "import struct; print(repr(struct.unpack('f', struct.pack('f', 100.5 / 255))[0]))")
+	px-pattern -x 16 -y 8 -k solid -c $v 0 0 | px-encode -ppm - -dither | samples | tail -n +4 |
+		awk 'NR % 3 == 1' > got
+	python3 - > want <<'PY'
+M = [[0, 32, 8, 40, 2, 34, 10, 42], [48, 16, 56, 24, 50, 18, 58, 26],
+     [12, 44, 4, 36, 14, 46, 6, 38], [60, 28, 52, 20, 62, 30, 54, 22],
+     [3, 35, 11, 43, 1, 33, 9, 41], [51, 19, 59, 27, 49, 17, 57, 25],
+     [15, 47, 7, 39, 13, 45, 5, 37], [63, 31, 55, 23, 61, 29, 53, 21]]
+for y in range(8):
+    for x in range(16):
+        print(101 if M[y][x % 8] >= 32 else 100)
+PY
+	diff got want
 }
