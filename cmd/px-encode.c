@@ -11,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "afile.h"
 #include "cli.h"
 #include "codecs.h"
 #include "dither.h"
@@ -396,7 +397,7 @@ int main(int argc, char **argv)
 	px_y4m_open(&s.y4m, stdout, "stdout", c.chroma, c.fps_num, c.fps_den);
 	live_gif = &s.gif;
 	atexit(gif_cleanup);
-	px_image_cleanup_on_signals();
+	px_afile_cleanup_on_signals();
 	px_reader *rd = px_reader_open(c.input, &err);
 	if (!rd)
 		px_die_err(&err);

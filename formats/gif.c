@@ -24,6 +24,7 @@
 
 #include <gif_lib.h>
 
+#include "afile.h"
 #include "codecs.h"
 
 typedef struct {
@@ -492,17 +493,9 @@ int px_gif_write(FILE *f, const char *name, const px_image *img, px_error *err)
 
 struct px_gif_anim {
 	GifFileType *g;
-	FILE *f;
-	char *path, *tmp;
+	px_afile af;      /* af.f is the GIF's file, af.path its final name */
 	int w, h, delay, frames;
 };
-
-static void anim_free(px_gif_anim *a)
-{
-	free(a->path);
-	free(a->tmp);
-	free(a);
-}
 
 px_gif_anim *px_gif_anim_begin(const char *path, int w, int h, int delay_cs, int loop, px_error *err)
 {
@@ -514,36 +507,19 @@ px_gif_anim *px_gif_anim_begin(const char *path, int w, int h, int delay_cs, int
 		return NULL;
 	}
 	px_gif_anim *a = calloc(1, sizeof *a);
-	size_t len = strlen(path);
-	if (!a || !(a->path = strdup(path)) || !(a->tmp = malloc(len + 32))) {
-		if (a)
-			anim_free(a);
+	if (!a) {
 		px_seterr(err, PX_EXIT_IO, "%s: out of memory", path);
 		return NULL;
 	}
-	const char *slash = strrchr(path, '/');
-	int dirlen = slash ? (int)(slash - path) + 1 : 0;
-	snprintf(a->tmp, len + 32, "%.*s.px-%s.XXXXXX", dirlen, path, path + dirlen);
-	int fd = mkstemp(a->tmp);
-	if (fd < 0) {
-		px_seterr(err, PX_EXIT_IO, "%s: cannot create a temporary file: %s", path, strerror(errno));
-		anim_free(a);
-		return NULL;
-	}
-	mode_t um = umask(0);
-	umask(um);
-	if (fchmod(fd, 0666 & ~um) != 0 || !(a->f = fdopen(fd, "wb"))) {
-		px_seterr(err, PX_EXIT_IO, "%s: cannot open a temporary file: %s", path, strerror(errno));
-		close(fd);
-		unlink(a->tmp);
-		anim_free(a);
+	if (!px_afile_open(&a->af, path, err)) {
+		free(a);
 		return NULL;
 	}
 	a->w = w;
 	a->h = h;
 	a->delay = delay_cs;
 	int e = 0;
-	a->g = EGifOpen(a->f, gif_writefn, &e);
+	a->g = EGifOpen(a->af.f, gif_writefn, &e);
 	if (!a->g) {
 		px_seterr(err, PX_EXIT_IO, "%s: cannot start a GIF: %s", path, GifErrorString(e));
 		px_gif_anim_abort(a);
@@ -551,7 +527,7 @@ px_gif_anim *px_gif_anim_begin(const char *path, int w, int h, int delay_cs, int
 	}
 	EGifSetGifVersion(a->g, true);
 	if (EGifPutScreenDesc(a->g, w, h, 8, 0, NULL) == GIF_ERROR) {
-		gif_fail(a->g, a->f, path, "screen descriptor", err);
+		gif_fail(a->g, a->af.f, path, "screen descriptor", err);
 		px_gif_anim_abort(a);
 		return NULL;
 	}
@@ -560,7 +536,7 @@ px_gif_anim *px_gif_anim_begin(const char *path, int w, int h, int delay_cs, int
 		if (EGifPutExtensionLeader(a->g, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR ||
 		    EGifPutExtensionBlock(a->g, 11, "NETSCAPE2.0") == GIF_ERROR ||
 		    EGifPutExtensionBlock(a->g, 3, sub) == GIF_ERROR || EGifPutExtensionTrailer(a->g) == GIF_ERROR) {
-			gif_fail(a->g, a->f, path, "loop extension", err);
+			gif_fail(a->g, a->af.f, path, "loop extension", err);
 			px_gif_anim_abort(a);
 			return NULL;
 		}
@@ -571,11 +547,11 @@ px_gif_anim *px_gif_anim_begin(const char *path, int w, int h, int delay_cs, int
 int px_gif_anim_add(px_gif_anim *a, const px_image *img, px_error *err)
 {
 	if (img->w != a->w || img->h != a->h) {
-		px_seterr(err, PX_EXIT_INPUT, "%s: frame %d is %dx%d, the animation is %dx%d", a->path,
+		px_seterr(err, PX_EXIT_INPUT, "%s: frame %d is %dx%d, the animation is %dx%d", a->af.path,
 		          a->frames + 1, img->w, img->h, a->w, a->h);
 		return 0;
 	}
-	if (!gif_frame(a->g, a->f, a->path, img, 0, a->delay, err))
+	if (!gif_frame(a->g, a->af.f, a->af.path, img, 0, a->delay, err))
 		return 0;
 	a->frames++;
 	return 1;
@@ -585,34 +561,22 @@ int px_gif_anim_end(px_gif_anim *a, px_error *err)
 {
 	int e = 0, ok = 1;
 	if (a->frames == 0) {
-		px_seterr(err, PX_EXIT_INPUT, "%s: animated GIF without frames", a->path);
+		px_seterr(err, PX_EXIT_INPUT, "%s: animated GIF without frames", a->af.path);
 		px_gif_anim_abort(a);
 		return 0;
 	}
 	errno = 0;
 	if (EGifCloseFile(a->g, &e) == GIF_ERROR) {
 		ok = 0;
-		px_seterr(err, PX_EXIT_IO, "%s: write error: %s", a->path,
+		px_seterr(err, PX_EXIT_IO, "%s: write error: %s", a->af.path,
 		          e == E_GIF_ERR_WRITE_FAILED ? strerror(errno) : GifErrorString(e));
 	}
 	a->g = NULL;
-	if (ok && (fflush(a->f) != 0 || ferror(a->f) || (fsync(fileno(a->f)) != 0 && errno != EINVAL))) {
-		ok = 0;
-		px_seterr(err, PX_EXIT_IO, "%s: write error: %s", a->path, strerror(errno));
-	}
-	if (fclose(a->f) != 0 && ok) {
-		ok = 0;
-		px_seterr(err, PX_EXIT_IO, "%s: write error: %s", a->path, strerror(errno));
-	}
-	a->f = NULL;
-	if (ok && rename(a->tmp, a->path) != 0) {
-		ok = 0;
-		px_seterr(err, PX_EXIT_IO, "%s: cannot rename the temporary file into place: %s", a->path,
-		          strerror(errno));
-	}
-	if (!ok)
-		unlink(a->tmp);
-	anim_free(a);
+	if (ok)
+		ok = px_afile_commit(&a->af, err);
+	else
+		px_afile_abort(&a->af);
+	free(a);
 	return ok;
 }
 
@@ -623,8 +587,6 @@ void px_gif_anim_abort(px_gif_anim *a)
 	int e;
 	if (a->g)
 		EGifCloseFile(a->g, &e);
-	if (a->f)
-		fclose(a->f);
-	unlink(a->tmp);
-	anim_free(a);
+	px_afile_abort(&a->af);
+	free(a);
 }

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "codecs.h"
+#include "afile.h"
 #include "image.h"
 
 int px_image_alloc(px_image *img, int w, int h, int channels, unsigned maxval, px_error *err)
@@ -188,103 +189,20 @@ int px_image_fwrite(FILE *f, const char *name, int format, const px_image *img, 
 	}
 }
 
-/* The temporary file being written, for the signal handler: removed when
- * the process is interrupted, so no half-written file survives. */
-static char tmp_path[PATH_MAX + 32];
-static volatile sig_atomic_t tmp_live;
-
-static void on_signal(int sig)
-{
-	if (tmp_live)
-		unlink(tmp_path);
-	signal(sig, SIG_DFL);
-	raise(sig);
-}
-
-void px_image_cleanup_on_signals(void)
-{
-	static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT };
-	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-		struct sigaction sa;
-		memset(&sa, 0, sizeof sa);
-		sa.sa_handler = on_signal;
-		sigemptyset(&sa.sa_mask);
-		sigaction(sigs[i], &sa, NULL);
-	}
-}
-
-static int write_fail(const char *path, int e, const char *what, px_error *err)
-{
-	px_seterr(err, PX_EXIT_IO, "%s: %s: %s", path, what, strerror(e));
-	return 0;
-}
-
 int px_image_write(const char *path, int format, const px_image *img, const px_image_opts *opts,
                    px_error *err)
 {
-	/* the temporary name is hidden (".px-NAME.XXXXXX") so that a crash
-	 * leaves nothing that matches NAME.* */
-	const char *slash = strrchr(path, '/');
-	size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-	if (strlen(path) + 16 > sizeof tmp_path) {
-		px_seterr(err, PX_EXIT_INPUT, "%s: file name too long", path);
+	px_afile af;
+	if (!px_afile_open(&af, path, err))
+		return 0;
+	errno = 0;
+	if (!px_image_fwrite(af.f, path, format, img, opts, err)) {
+		int e = errno;
+		px_afile_abort(&af);
+		/* a failing fwrite inside a codec: report the file, not a pipe */
+		if (err->status == PX_EXIT_PIPE)
+			px_seterr(err, PX_EXIT_IO, "%s: write error: %s", path, strerror(e ? e : EIO));
 		return 0;
 	}
-	sigset_t all, old;
-	sigfillset(&all);
-	char name[sizeof tmp_path];
-	snprintf(name, sizeof name, "%.*s.px-%s.XXXXXX", (int)dirlen, path, path + dirlen);
-	int fd = mkstemp(name);
-	if (fd < 0)
-		return write_fail(path, errno, "cannot create a temporary file", err);
-	sigprocmask(SIG_BLOCK, &all, &old);
-	memcpy(tmp_path, name, strlen(name) + 1);
-	tmp_live = 1;
-	sigprocmask(SIG_SETMASK, &old, NULL);
-
-	mode_t um = umask(0);
-	umask(um);
-	int ok = 1, e = 0;
-	const char *what = "write error";
-	if (fchmod(fd, 0666 & ~um) != 0) {
-		ok = 0;
-		e = errno;
-		what = "cannot set permissions";
-	}
-	FILE *f = ok ? fdopen(fd, "wb") : NULL;
-	if (ok && !f) {
-		ok = 0;
-		e = errno;
-		what = "cannot open";
-	}
-	if (ok) {
-		errno = 0;
-		ok = px_image_fwrite(f, path, format, img, opts, err);
-		if (ok && (fflush(f) != 0 || ferror(f))) {
-			ok = 0;
-			e = errno;
-		} else if (ok && fsync(fileno(f)) != 0 && errno != EINVAL) {
-			ok = 0;
-			e = errno;
-		}
-		if (fclose(f) != 0 && ok) {
-			ok = 0;
-			e = errno;
-		}
-		if (!ok && e)
-			write_fail(path, e, what, err);
-		else if (!ok && err->status == PX_EXIT_PIPE)
-			err->status = PX_EXIT_IO;
-	} else
-		close(fd);
-	if (ok && rename(name, path) != 0) {
-		ok = 0;
-		write_fail(path, errno, "cannot rename the temporary file into place", err);
-	}
-	if (!ok)
-		unlink(name);
-	sigprocmask(SIG_BLOCK, &all, &old);
-	tmp_live = 0;
-	sigprocmask(SIG_SETMASK, &old, NULL);
-	return ok;
+	return px_afile_commit(&af, err);
 }

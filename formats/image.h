@@ -11,7 +11,6 @@
  *   px_image_sniff(c0, c1)               format from the first two bytes
  *   px_image_fread(f, name, img, err)    read the next image from an open file or pipe
  *   px_image_fwrite(f, name, fmt, img, opts, err)  write to an open file
- *   px_image_cleanup_on_signals()        a signal removes px_image_write's temporary file
  *
  * Pixels are interleaved, top row first, channels 1 (grey), 2 (grey+alpha),
  * 3 (RGB) or 4 (RGBA); each sample 0..maxval with maxval 255 or 65535.
@@ -62,7 +61,6 @@ int px_image_fwrite(FILE *f, const char *name, int format, const px_image *img,
                     const px_image_opts *opts, px_error *err);
 /* Install SIGINT/SIGTERM/SIGHUP/SIGQUIT handlers that unlink the temporary
  * file of a px_image_write in progress, then die by the same signal. */
-void px_image_cleanup_on_signals(void);
 
 /* Per-format entry points used by px_image_read/px_image_write. The
  * readers take an open file positioned at its start; name is for messages. */

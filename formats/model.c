@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "afile.h"
 #include "model.h"
 #include "scene.h"
 
@@ -583,41 +584,6 @@ long px_model_write_tex(const px_model *m, FILE *f, const char *name, char *cons
 /* ---- all-or-nothing files ---- */
 
 #define PX_MAX_OUT 4
-static char tmp_paths[PX_MAX_OUT][PATH_MAX + 32];
-static volatile sig_atomic_t tmp_live[PX_MAX_OUT];
-
-static void on_signal(int sig)
-{
-	for (int k = 0; k < PX_MAX_OUT; k++)
-		if (tmp_live[k])
-			unlink(tmp_paths[k]);
-	signal(sig, SIG_DFL);
-	raise(sig);
-}
-
-static void set_live(int k, int live)
-{
-	sigset_t all, old;
-	sigfillset(&all);
-	sigprocmask(SIG_BLOCK, &all, &old);
-	tmp_live[k] = live;
-	sigprocmask(SIG_SETMASK, &old, NULL);
-}
-
-static void drop_temps(int n)
-{
-	for (int k = 0; k < n; k++)
-		if (tmp_live[k]) {
-			unlink(tmp_paths[k]);
-			set_live(k, 0);
-		}
-}
-
-static int file_fail(const char *path, int e, const char *what, px_error *err)
-{
-	px_seterr(err, PX_EXIT_IO, "%s: %s: %s", path, what, strerror(e));
-	return 0;
-}
 
 /*
  * px_write_files - in: n (1..4) output paths and a writer for each. Out:
@@ -629,76 +595,34 @@ static int file_fail(const char *path, int e, const char *what, px_error *err)
  */
 int px_write_files(int n, char *const *paths, px_file_writer writer, void *ctx, px_error *err)
 {
-	static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT };
+	px_afile af[PX_MAX_OUT];
 	if (n < 1 || n > PX_MAX_OUT) {
 		px_seterr(err, PX_EXIT_INTERNAL, "px_write_files: %d files", n);
 		return 0;
 	}
-	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-		struct sigaction sa;
-		memset(&sa, 0, sizeof sa);
-		sa.sa_handler = on_signal;
-		sigemptyset(&sa.sa_mask);
-		sigaction(sigs[i], &sa, NULL);
-	}
-	mode_t um = umask(0);
-	umask(um);
-	for (int k = 0; k < n; k++) {
-		const char *path = paths[k];
-		const char *slash = strrchr(path, '/');
-		size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-		char name[PATH_MAX + 32];
-		if (strlen(path) + 16 > sizeof name) {
-			drop_temps(n);
-			px_seterr(err, PX_EXIT_INPUT, "%s: file name too long", path);
-			return 0;
+	px_afile_cleanup_on_signals();
+	int k, opened = 0, ok = 1;
+	for (k = 0; k < n && ok; k++) {
+		if (!px_afile_open(&af[k], paths[k], err)) {
+			ok = 0;
+			break;
 		}
-		snprintf(name, sizeof name, "%.*s.px-%s.XXXXXX", (int)dirlen, path, path + dirlen);
-		sigset_t all, old;
-		sigfillset(&all);
-		sigprocmask(SIG_BLOCK, &all, &old);
-		int fd = mkstemp(name);
-		int e = errno;
-		if (fd >= 0) {
-			memcpy(tmp_paths[k], name, strlen(name) + 1);
-			tmp_live[k] = 1;
-		}
-		sigprocmask(SIG_SETMASK, &old, NULL);
-		if (fd < 0) {
-			drop_temps(n);
-			return file_fail(path, e, "cannot create a temporary file", err);
-		}
-		FILE *f = NULL;
-		if (fchmod(fd, 0666 & ~um) != 0 || !(f = fdopen(fd, "w"))) {
-			e = errno;
-			close(fd);
-			drop_temps(n);
-			return file_fail(path, e, "cannot open the temporary file", err);
-		}
+		opened++;
 		errno = 0;
-		int ok = writer(k, f, path, ctx, err);
-		if (ok && (fflush(f) != 0 || ferror(f) || (fsync(fileno(f)) != 0 && errno != EINVAL))) {
-			ok = 0;
-			file_fail(path, errno ? errno : EIO, "write error", err);
-		}
-		if (fclose(f) != 0 && ok) {
-			ok = 0;
-			file_fail(path, errno, "write error", err);
-		}
-		if (!ok) {
-			drop_temps(n);
-			return 0;
-		}
+		ok = writer(k, af[k].f, paths[k], ctx, err) && px_afile_close(&af[k], err);
 	}
-	for (int k = 0; k < n; k++) {
-		if (rename(tmp_paths[k], paths[k]) != 0) {
-			int e = errno;
+	if (!ok) {
+		for (k = 0; k < opened; k++)
+			px_afile_abort(&af[k]);
+		return 0;
+	}
+	for (k = 0; k < n; k++)
+		if (!px_afile_commit(&af[k], err)) {
 			for (int j = 0; j < k; j++)
 				unlink(paths[j]);
-			drop_temps(n);
-			return file_fail(paths[k], e, "cannot rename the temporary file into place", err);
+			for (int j = k + 1; j < n; j++)
+				px_afile_abort(&af[j]);
+			return 0;
 		}
-		set_live(k, 0);
-	}
 	return 1;
 }
