@@ -2,20 +2,26 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "render.h"
 
 static const char usage[] =
-	"px-raster [-x WIDTH] [-y HEIGHT] [-q] [-v] [FILE]\n"
+	"px-raster [-x WIDTH] [-y HEIGHT] [-x2] [-i] [-p] [-n] [-j N] [-q] [-v] [FILE]\n"
 	"  -x W, -y H  image size (default 640x480; an input raster must match when given)\n"
-	"  -q          no warnings\n"
+	"  -x2         draw at half width and height, then double every pixel\n"
+	"  -i          interlace: draw the even rows, copy each into the odd row below\n"
+	"  -p          pencil test: every object as a white wireframe (wfbw)\n"
+	"  -n          no shadows\n"
+	"  -j N        threads, 1 to 256 (default: the online cores); the output is the same for every N\n"
+	"  -q          no warnings, no progress\n"
 	"  -v          per-frame statistics on standard error\n"
 	"  FILE        scene stream to render (default or -: standard input)";
 
 struct cmdline {
-	long w, h;
-	int size_given, quiet, verbose;
+	long w, h, threads;
+	int size_given, quiet, verbose, half, interlace, pencil, no_shadows;
 	const char *input;
 };
 
@@ -34,6 +40,19 @@ static void parse(int argc, char **argv, struct cmdline *c)
 			if (!px_parse_int(argv[++i], 1, 32768, v))
 				px_die(PX_EXIT_INPUT, "%s '%s': expected a whole number from 1 to 32768", a, argv[i]);
 			c->size_given = 1;
+		} else if (!strcmp(a, "-x2")) {
+			c->half = 1;
+		} else if (!strcmp(a, "-i")) {
+			c->interlace = 1;
+		} else if (!strcmp(a, "-p")) {
+			c->pencil = 1;
+		} else if (!strcmp(a, "-n")) {
+			c->no_shadows = 1;
+		} else if (!strcmp(a, "-j")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "-j needs a number of threads (try -h)");
+			if (!px_parse_int(argv[++i], 1, 256, &c->threads))
+				px_die(PX_EXIT_INPUT, "-j '%s': expected a whole number from 1 to 256", argv[i]);
 		} else if (!strcmp(a, "-q")) {
 			c->quiet = 1;
 		} else if (!strcmp(a, "-v")) {
@@ -54,6 +73,13 @@ static void say(void *ctx, const char *msg)
 {
 	(void)ctx;
 	px_warn("%s", msg);
+}
+
+/* Progress on a terminal: frame and rows finished, overwritten in place. */
+static void progress(void *ctx, int frame, int rows_done, int rows)
+{
+	(void)ctx;
+	fprintf(stderr, "\r%s: frame %d: %d/%d rows%s", px_prog, frame, rows_done, rows, rows_done >= rows ? "\n" : "");
 }
 
 static px_writer *open_output(px_reader *rd)
@@ -96,7 +122,14 @@ int main(int argc, char **argv)
 	o.w = (int)c.w;
 	o.h = (int)c.h;
 	o.size_given = c.size_given;
+	o.half = c.half;
+	o.interlace = c.interlace;
+	o.pencil = c.pencil;
+	o.no_shadows = c.no_shadows;
+	o.threads = (int)c.threads;
 	o.warn = c.quiet ? NULL : say;
+	if (!c.quiet && isatty(2))
+		o.progress = progress;
 	o.state = &state;
 	px_defs defs;
 	px_defs_init(&defs);
@@ -112,8 +145,8 @@ int main(int argc, char **argv)
 		if (c.verbose) {
 			const px_render_stats *s = &state.stats;
 			px_warn("frame %d: %ld objects drawn, %ld culled, %ld passed on; %ld polygons, "
-			        "%ld pixels written; %.3f s", fr.frame, s->drawn, s->culled, s->passed,
-			        s->polygons, s->pixels, s->seconds);
+			        "%ld pixels written, %ld shadowed; %d threads; %.3f s", fr.frame, s->drawn, s->culled,
+			        s->passed, s->polygons, s->pixels, s->shadowed, s->threads, s->seconds);
 		}
 		if (!w)
 			w = open_output(rd);

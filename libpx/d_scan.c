@@ -1,12 +1,20 @@
 /*
- * d_scan.c - the rasterization driver: triangles and lines into the
- * z-buffered planes.
+ * d_scan.c - the rasterization driver: triangles, lines and points into
+ * the z-buffered planes of one band of rows.
  *
  * Screen space is in pixels with (0,0) the top-left corner of the raster;
  * pixel (x,y) has its centre at (x+0.5, y+0.5). 1/z and every attribute
  * divided by z are linear in screen space; they are set up per triangle
- * in double and stepped across spans in float. The depth test is strict
+ * in double and stepped across spans in float. The setup of a pixel
+ * depends only on the triangle and the pixel, never on the band, so any
+ * split into bands gives the same bytes. The depth test is strict
  * (z < zbuf): on ties the surface drawn first stays.
+ *
+ * Pixel rules (d->ztest, d->zwrite, d->transp): an opaque pixel replaces
+ * colour, sets A = 1 and records the ambient-only colour d->ambc in the
+ * private amb buffer; a transparent pixel takes, per channel, the greater
+ * of its colour and the colour already there (and likewise for amb), and
+ * never writes depth. ghost clears zwrite, overwrite clears ztest.
  */
 #include <math.h>
 
@@ -25,12 +33,72 @@ static inline float clampf(float v, float lo, float hi)
 	return v < lo ? lo : v > hi ? hi : v;
 }
 
+static inline float maxf(float a, float b)
+{
+	return a > b ? a : b;
+}
+
+/* Write one pixel: zt is the depth tested, z the depth stored. */
+static inline void put(d_ctx *d, size_t i, float zt, float z, float r, float g, float b, const float *amb)
+{
+	if (d->ztest && !(zt < d->z[i]))
+		return;
+	float *A = d->amb + 3 * i;
+	if (d->transp) {
+		d->r[i] = maxf(d->r[i], r);
+		d->g[i] = maxf(d->g[i], g);
+		d->b[i] = maxf(d->b[i], b);
+		A[0] = maxf(A[0], amb[0]);
+		A[1] = maxf(A[1], amb[1]);
+		A[2] = maxf(A[2], amb[2]);
+	} else {
+		d->r[i] = r;
+		d->g[i] = g;
+		d->b[i] = b;
+		A[0] = amb[0];
+		A[1] = amb[1];
+		A[2] = amb[2];
+	}
+	d->al[i] = 1.0f;
+	if (d->zwrite)
+		d->z[i] = z;
+	d->pixels++;
+}
+
+void d_pixel(d_ctx *d, size_t i, float z, const float rgb[3])
+{
+	put(d, i, z, z, rgb[0], rgb[1], rgb[2], d->ambc);
+}
+
+/* The shadow rule at pixel i (row centre yc, column x): the surface seen
+ * there lies within z/256 of the shadow plane, measured along the plane's
+ * normal, so it takes its ambient-only colour. */
+static inline void shadow_px(d_ctx *d, size_t i, int x, double yc)
+{
+	float zb = d->z[i];
+	if (!(zb < PX_Z_EMPTY) || !(d->al[i] > 0))
+		return;
+	double invS = 1 / d->S;
+	double px = (x + 0.5 - d->cx) * invS * zb, py = (d->cy - yc) * invS * zb;
+	double dist = d->splane[0] * px + d->splane[1] * py + d->splane[2] * zb + d->splane[3];
+	if (!(fabs(dist) <= zb * R_SHADOW_REL))
+		return;
+	const float *A = d->amb + 3 * i;
+	float al = d->al[i];
+	d->r[i] = A[0] * al;
+	d->g[i] = A[1] * al;
+	d->b[i] = A[2] * al;
+	d->shadowed++;
+}
+
 /*
  * d_triangle - fill one triangle by the top-left rule: a pixel is drawn
  * when its centre lies inside, or on a left or top edge. In: screen
  * vertices in any order and winding; d->mode says how colour is made.
- * Degenerate (zero-area) triangles draw nothing. Out: R G B A Z written
- * where the depth test passes, d->pixels counted.
+ * Degenerate (zero-area) triangles draw nothing. Out: R G B A Z (and amb)
+ * written in rows y0..y1-1 where the pixel rules allow, d->pixels counted.
+ * With d->raycast the depth of each pixel is the exact intersection of
+ * its ray with the triangle's plane, computed in double.
  */
 void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 {
@@ -42,15 +110,15 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 	if (!(fabs(area) > 1e-12))
 		return;
 	double ys = ceil(a->y - 0.5), ye = ceil(c->y - 0.5);
-	if (ys < 0)
-		ys = 0;
-	if (ye > d->h)
-		ye = d->h;
+	if (ys < d->y0)
+		ys = d->y0;
+	if (ye > d->y1)
+		ye = d->y1;
 	if (!(ys < ye))
 		return;
 
 	/* plane gradients of q[0] = iz and q[1+k] = a[k] * iz */
-	int na = d->mode == D_FLAT ? 0 : 3;
+	int na = d->mode == D_COLOR || d->mode == D_PHONG ? 3 : 0;
 	double qa[4], qb[4], qc[4], gx[4], gy[4];
 	qa[0] = a->iz; qb[0] = b->iz; qc[0] = c->iz;
 	float lo[4], hi[4];
@@ -78,11 +146,37 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 	float fgx[4];
 	for (int k = 0; k <= na; k++)
 		fgx[k] = (float)gx[k];
+	/* raycast: the eye-space plane n . p = pd of the triangle */
+	double pn[3] = { 0, 0, 0 }, pd = 0;
+	int exact = 0;
+	if (d->raycast) {
+		double P[3][3];
+		const d_vert *vv[3] = { a, b, c };
+		for (int k = 0; k < 3; k++) {
+			double z = 1 / vv[k]->iz;
+			P[k][0] = (vv[k]->x - d->cx) / d->S * z;
+			P[k][1] = (d->cy - vv[k]->y) / d->S * z;
+			P[k][2] = z;
+		}
+		double e1[3], e2[3];
+		for (int k = 0; k < 3; k++) {
+			e1[k] = P[1][k] - P[0][k];
+			e2[k] = P[2][k] - P[0][k];
+		}
+		pn[0] = e1[1] * e2[2] - e1[2] * e2[1];
+		pn[1] = e1[2] * e2[0] - e1[0] * e2[2];
+		pn[2] = e1[0] * e2[1] - e1[1] * e2[0];
+		pd = pn[0] * P[0][0] + pn[1] * P[0][1] + pn[2] * P[0][2];
+		exact = isfinite(pd) && (pn[0] != 0 || pn[1] != 0 || pn[2] != 0);
+	}
+	const float zlo = 1.0f / hi[0], zhi = 1.0f / lo[0];
 
 	const int w = d->w;
 	const float *L = d->flat;
-	long count = 0;
+	const double invS = 1 / d->S;
 	for (int y = (int)ys; y < (int)ye; y++) {
+		if (d->interlace && (y & 1))
+			continue;
 		double yc = y + 0.5;
 		double xa = edge_x(a, c, yc);
 		double xb = yc < b->y ? edge_x(a, b, yc) : edge_x(b, c, yc);
@@ -99,94 +193,107 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 		for (int k = 0; k <= na; k++)
 			q0[k] = (float)(qa[k] + gx[k] * (x0 + 0.5 - a->x) + gy[k] * (yc - a->y));
 		size_t row = (size_t)y * (size_t)w;
-		float *zb = d->z + row, *R = d->r + row, *G = d->g + row, *B = d->b + row, *A = d->al + row;
-		switch (d->mode) {
-		case D_FLAT:
-			for (int x = x0; x < x1; x++) {
-				float i = (float)(x - x0);
-				float iz = clampf(q0[0] + fgx[0] * i, lo[0], hi[0]);
-				float z = 1.0f / iz;
-				if (z < zb[x]) {
-					zb[x] = z;
-					R[x] = L[0];
-					G[x] = L[1];
-					B[x] = L[2];
-					A[x] = 1.0f;
-					count++;
-				}
+		float *zb = d->z + row;
+		double ry = (d->cy - yc) * invS;
+		for (int x = x0; x < x1; x++) {
+			float i = (float)(x - x0);
+			float iz = clampf(q0[0] + fgx[0] * i, lo[0], hi[0]);
+			float z = 1.0f / iz;
+			if (exact) {
+				double den = pn[0] * (x + 0.5 - d->cx) * invS + pn[1] * ry + pn[2];
+				double ze = pd / den;
+				if (ze > 0 && isfinite(ze))
+					z = clampf(r_tofloat(ze), zlo, zhi);
 			}
-			break;
-		case D_COLOR:
-			for (int x = x0; x < x1; x++) {
-				float i = (float)(x - x0);
-				float iz = clampf(q0[0] + fgx[0] * i, lo[0], hi[0]);
-				float z = 1.0f / iz;
-				if (z < zb[x]) {
-					zb[x] = z;
-					R[x] = clampf((q0[1] + fgx[1] * i) * z, lo[1], hi[1]);
-					G[x] = clampf((q0[2] + fgx[2] * i) * z, lo[2], hi[2]);
-					B[x] = clampf((q0[3] + fgx[3] * i) * z, lo[3], hi[3]);
-					A[x] = 1.0f;
-					count++;
-				}
+			size_t pi = row + (size_t)x;
+			if (d->mode == D_SHADOW) {
+				shadow_px(d, pi, x, yc);
+				continue;
 			}
-			break;
-		case D_PHONG: {
-			const double invS = 1 / d->S;
-			for (int x = x0; x < x1; x++) {
-				float i = (float)(x - x0);
-				float iz = clampf(q0[0] + fgx[0] * i, lo[0], hi[0]);
-				float z = 1.0f / iz;
-				if (z < zb[x]) {
-					zb[x] = z;
-					px_vec3 N = px_v3(clampf((q0[1] + fgx[1] * i) * z, lo[1], hi[1]),
-					                  clampf((q0[2] + fgx[2] * i) * z, lo[2], hi[2]),
-					                  clampf((q0[3] + fgx[3] * i) * z, lo[3], hi[3]));
+			if (d->ztest && !(z < zb[x]))
+				continue;
+			float col[3];
+			switch (d->mode) {
+			case D_FLAT:
+				col[0] = L[0];
+				col[1] = L[1];
+				col[2] = L[2];
+				break;
+			case D_COLOR:
+				col[0] = clampf((q0[1] + fgx[1] * i) * z, lo[1], hi[1]);
+				col[1] = clampf((q0[2] + fgx[2] * i) * z, lo[2], hi[2]);
+				col[2] = clampf((q0[3] + fgx[3] * i) * z, lo[3], hi[3]);
+				break;
+			default: {
+				px_vec3 N = d->fn;
+				if (d->mode == D_PHONG) {
+					N = px_v3(clampf((q0[1] + fgx[1] * i) * z, lo[1], hi[1]),
+					          clampf((q0[2] + fgx[2] * i) * z, lo[2], hi[2]),
+					          clampf((q0[3] + fgx[3] * i) * z, lo[3], hi[3]));
 					N = px_v3_norm(N);
-					px_vec3 P = px_v3((x + 0.5 - d->cx) * invS * z, (d->cy - yc) * invS * z, z);
-					double col[3];
-					r_light_eval(d->light, d->surf, P, N, col);
-					R[x] = r_tofloat(col[0]);
-					G[x] = r_tofloat(col[1]);
-					B[x] = r_tofloat(col[2]);
-					A[x] = 1.0f;
-					count++;
 				}
+				px_vec3 P = px_v3((x + 0.5 - d->cx) * invS * z, ry * z, z);
+				double cc[3];
+				r_light_eval(d->light, d->surf, P, N, cc);
+				col[0] = r_tofloat(cc[0]);
+				col[1] = r_tofloat(cc[1]);
+				col[2] = r_tofloat(cc[2]);
+				break;
 			}
-			break;
-		}
+			}
+			put(d, pi, z, z, col[0], col[1], col[2], d->ambc);
 		}
 	}
-	d->pixels += count;
 }
 
-static inline void plot(d_ctx *d, int x, int y, double iz)
+static inline void plot(d_ctx *d, int x, int y, double iz, const float rgb[3])
 {
 	if (!(iz > 0))
 		return;
-	float z = r_tofloat(1 / iz);
+	if (d->interlace)
+		y &= ~1;
+	if (y < d->y0 || y >= d->y1 || x < 0 || x >= d->w || y >= d->h)
+		return;
 	size_t i = (size_t)y * (size_t)d->w + (size_t)x;
-	if (z * d->line_bias < d->z[i]) {
-		d->z[i] = z;
-		d->r[i] = d->line_rgb[0];
-		d->g[i] = d->line_rgb[1];
-		d->b[i] = d->line_rgb[2];
-		d->al[i] = 1.0f;
-		d->pixels++;
+	if (d->mode == D_SHADOW) {
+		shadow_px(d, i, x, y + 0.5);
+		return;
+	}
+	float z = r_tofloat(1 / iz);
+	put(d, i, z * (float)d->line_bias, z, rgb[0], rgb[1], rgb[2], rgb);
+}
+
+/* d_point - the pixel containing screen point (x, y) at depth 1/iz. */
+void d_point(d_ctx *d, double x, double y, double iz, const float rgb[3])
+{
+	double fx = floor(x), fy = floor(y);
+	if (!(fx >= 0 && fx < d->w && fy >= 0 && fy < d->h))
+		return;
+	plot(d, (int)fx, (int)fy, iz, rgb);
+}
+
+/* The colour at parameter t of a line from a to b, perspective-correct. */
+static inline void line_rgb(const d_vert *a, const d_vert *b, double t, double iz, float out[3])
+{
+	for (int k = 0; k < 3; k++) {
+		double v = (a->a[k] * a->iz * (1 - t) + b->a[k] * b->iz * t) / iz;
+		out[k] = r_tofloat(v);
 	}
 }
 
 /*
- * d_line - a 1-pixel line from a to b (screen vertices). Along the major
- * axis every pixel whose centre lies in [start, end) is drawn, in the
- * row (or column) the line crosses at that centre; 1/z is interpolated
- * linearly. Depth tested with z * d->line_bias < zbuf, in d->line_rgb.
+ * d_line - a 1-pixel line from a to b (screen vertices, colours in
+ * a[0..2]). Along the major axis every pixel whose centre lies in
+ * [start, end) is drawn, in the row (or column) the line crosses at that
+ * centre; 1/z is interpolated linearly, colour perspective-correctly.
+ * Depth tested with z * d->line_bias < zbuf.
  */
 void d_line(d_ctx *d, const d_vert *a, const d_vert *b)
 {
 	double dx = b->x - a->x, dy = b->y - a->y;
 	if (!isfinite(dx) || !isfinite(dy))
 		return;
+	float rgb[3];
 	if (fabs(dx) >= fabs(dy)) {
 		if (dx < 0) {
 			const d_vert *t = a; a = b; b = t;
@@ -203,7 +310,9 @@ void d_line(d_ctx *d, const d_vert *a, const d_vert *b)
 			double y = floor(a->y + t * dy);
 			if (y < 0 || y >= d->h)
 				continue;
-			plot(d, x, (int)y, a->iz + t * (b->iz - a->iz));
+			double iz = a->iz + t * (b->iz - a->iz);
+			line_rgb(a, b, t, iz, rgb);
+			plot(d, x, (int)y, iz, rgb);
 		}
 	} else {
 		if (dy < 0) {
@@ -216,12 +325,19 @@ void d_line(d_ctx *d, const d_vert *a, const d_vert *b)
 			ys = 0;
 		if (ye > d->h)
 			ye = d->h;
+		int lo = d->interlace ? 0 : d->y0, hi = d->interlace ? d->h : d->y1;
+		if (ys < lo)
+			ys = lo;
+		if (ye > hi)
+			ye = hi;
 		for (int y = (int)ys; y < (int)ye; y++) {
 			double t = (y + 0.5 - a->y) / dy;
 			double x = floor(a->x + t * dx);
 			if (x < 0 || x >= d->w)
 				continue;
-			plot(d, (int)x, y, a->iz + t * (b->iz - a->iz));
+			double iz = a->iz + t * (b->iz - a->iz);
+			line_rgb(a, b, t, iz, rgb);
+			plot(d, (int)x, y, iz, rgb);
 		}
 	}
 }

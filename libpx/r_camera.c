@@ -191,3 +191,13 @@ int r_clip_segment(const r_camera *c, const double a[3], const double b[3], doub
 	*t1 = hi;
 	return 1;
 }
+
+/* 1 when the eye-space sphere (ce, r) lies wholly outside one frustum plane. */
+int r_camera_sphere_out(const r_camera *c, px_vec3 ce, double r)
+{
+	double q[3] = { ce.x, ce.y, ce.z };
+	for (int k = 0; k < 5; k++)
+		if (plane_dist(c, k, q) < -r)
+			return 1;
+	return !isfinite(ce.x + ce.y + ce.z + r);
+}

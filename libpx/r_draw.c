@@ -1,7 +1,8 @@
 /*
- * r_draw.c - the geometry pipeline for polygon lists: transform to eye
- * space, frustum-reject, cull back faces, shade, clip, project, and hand
- * triangles and lines to the driver.
+ * r_draw.c - the geometry pipeline for one draw operation in one band:
+ * transform to eye space, frustum- and band-reject, cull back faces,
+ * shade, clip, project, and hand triangles, lines and points to the
+ * driver.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,8 @@
 static const px_surface default_surface = {
 	{ 1, 1, 1 }, { 1, 1, 1 }, { 0, 0, 0 }, 1, { 0, 0, 0 }
 };
+
+static const float white[3] = { 1, 1, 1 };
 
 /* Grow *p (elements of size bytes) to hold at least n. 0 on oom/overflow. */
 int r_reserve(void **p, size_t *cap, size_t n, size_t size)
@@ -53,7 +56,7 @@ static int reserve_poly(r_ctx *rc, uint32_t n)
 /* Normal matrix of the 3x3 part of E: cofactors times sign(det), which is
  * det * (E^-1)^T and so maps local normals to eye-space normals (up to
  * length) even for singular or mirroring matrices. */
-static void normal_matrix(const px_mat4 *E, double n[3][3])
+void r_normal_matrix(const px_mat4 *E, double n[3][3])
 {
 	const double (*m)[4] = E->m;
 	n[0][0] = m[1][1] * m[2][2] - m[1][2] * m[2][1];
@@ -80,30 +83,32 @@ static inline px_vec3 xform_normal(double n[3][3], const float *v)
 	return px_v3_norm(r);
 }
 
-/* Draw the edge a..b (eye space, outcodes ca cb) as a line. */
-static void draw_edge(r_ctx *rc, const double *a, const double *b, unsigned ca, unsigned cb)
+/* Draw the eye-space segment a..b (outcodes ca cb) with end colours
+ * ka, kb; the colour of a clipped end is interpolated in eye space. */
+static void draw_segment(r_ctx *rc, const double *a, const double *b, unsigned ca, unsigned cb,
+                         const float *ka, const float *kb)
 {
-	if (ca & cb)
+	if ((ca & cb) || ((ca | cb) & 0x20))
+		return;
+	double t0 = 0, t1 = 1;
+	if ((ca | cb) && !r_clip_segment(rc->cam, a, b, &t0, &t1))
 		return;
 	double p[3], q[3];
-	memcpy(p, a, sizeof p);
-	memcpy(q, b, sizeof q);
-	if (ca | cb) {
-		double t0, t1;
-		if (!r_clip_segment(&rc->cam, a, b, &t0, &t1))
-			return;
-		for (int j = 0; j < 3; j++) {
-			p[j] = a[j] + t0 * (b[j] - a[j]);
-			q[j] = a[j] + t1 * (b[j] - a[j]);
-		}
-		if (p[2] < rc->cam.near)
-			p[2] = rc->cam.near;
-		if (q[2] < rc->cam.near)
-			q[2] = rc->cam.near;
+	for (int j = 0; j < 3; j++) {
+		p[j] = a[j] + t0 * (b[j] - a[j]);
+		q[j] = a[j] + t1 * (b[j] - a[j]);
 	}
+	if (p[2] < rc->cam->near)
+		p[2] = rc->cam->near;
+	if (q[2] < rc->cam->near)
+		q[2] = rc->cam->near;
 	d_vert va, vb;
-	r_camera_project(&rc->cam, p, &va);
-	r_camera_project(&rc->cam, q, &vb);
+	r_camera_project(rc->cam, p, &va);
+	r_camera_project(rc->cam, q, &vb);
+	for (int k = 0; k < 3; k++) {
+		va.a[k] = ka[k] + t0 * (kb[k] - ka[k]);
+		vb.a[k] = ka[k] + t1 * (kb[k] - ka[k]);
+	}
 	d_line(&rc->d, &va, &vb);
 }
 
@@ -111,29 +116,47 @@ static void draw_poly_edges(r_ctx *rc, const r_geom *g, uint32_t s, uint32_t n)
 {
 	for (uint32_t k = 0; k < n; k++) {
 		uint32_t i = g->idx[s + k], j = g->idx[s + (k + 1) % n];
-		draw_edge(rc, rc->eyev + 3 * (size_t)i, rc->eyev + 3 * (size_t)j, rc->outc[i], rc->outc[j]);
+		draw_segment(rc, rc->eyev + 3 * (size_t)i, rc->eyev + 3 * (size_t)j, rc->outc[i], rc->outc[j],
+		             white, white);
 	}
 }
 
-/*
- * r_draw_geom - render one object's polygons.
- * In: g in local coordinates, rc's camera and light for the frame.
- * Out: pixels in rc->d's planes; rc->st->polygons counts polygons that
- * reached the rasterizer. Filled shade types cull back faces (front
- * normal pointing away from the eye); wfbw draws every edge. 0 with err
- * only when memory runs out.
- */
-int r_draw_geom(r_ctx *rc, const r_geom *g, px_error *err)
+/* 1 when polygon p's screen rows cannot meet the band (it lies wholly in
+ * front of the near plane and its projected y range misses y0..y1). */
+static int off_band(const r_ctx *rc, const r_geom *g, uint32_t s, uint32_t n, unsigned any)
 {
-	const r_camera *cam = &rc->cam;
+	if (any & 1)
+		return 0;
+	float lo = INFINITY, hi = -INFINITY;
+	for (uint32_t k = 0; k < n; k++) {
+		float y = rc->sy[g->idx[s + k]];
+		lo = y < lo ? y : lo;
+		hi = y > hi ? y : hi;
+	}
+	/* rows drawn: ceil(lo - 0.5) .. ceil(hi - 0.5) - 1, widened by one for rounding */
+	return hi + 1.0f < (float)rc->d.y0 || lo - 1.0f > (float)rc->d.y1;
+}
+
+/*
+ * r_draw_geom - render one object's polygons in rc's band.
+ * In: g in local coordinates (world for shadow copies), the item's shade
+ * type, light and material; pass R_P_DRAW or R_P_SHADOW. Out: pixels in
+ * rc->d's planes; rc->polygons counts polygons rasterized. Filled shade
+ * types cull back faces (front normal pointing away from the eye) unless
+ * g is two-sided, whose back faces are drawn with flipped normals; wfbw
+ * draws every edge, dot every vertex; a shadow pass draws every polygon
+ * in D_SHADOW mode. 0 only when memory runs out.
+ */
+int r_draw_geom(r_ctx *rc, const r_item *it, const r_geom *g, int pass)
+{
+	const r_camera *cam = rc->cam;
 	px_mat4 E = px_m4_mul(cam->view, g->M);
 	double nm[3][3];
-	normal_matrix(&E, nm);
+	r_normal_matrix(&E, nm);
 	if (!r_reserve((void **)&rc->eyev, &rc->eyecap, 3 * (size_t)g->nverts, sizeof(double)) ||
-	    !r_reserve((void **)&rc->outc, &rc->outcap, g->nverts, 1)) {
-		px_seterr(err, PX_EXIT_IO, "out of memory for %lu vertices", (unsigned long)g->nverts);
+	    !r_reserve((void **)&rc->sy, &rc->sycap, g->nverts, sizeof(float)) ||
+	    !r_reserve((void **)&rc->outc, &rc->outcap, g->nverts, 1))
 		return 0;
-	}
 	unsigned char *oc = rc->outc;
 	for (uint32_t i = 0; i < g->nverts; i++) {
 		px_vec3 p = px_m4_point(&E, px_v3(g->verts[3 * i], g->verts[3 * i + 1], g->verts[3 * i + 2]));
@@ -141,20 +164,56 @@ int r_draw_geom(r_ctx *rc, const r_geom *g, px_error *err)
 		e[0] = p.x;
 		e[1] = p.y;
 		e[2] = p.z;
+		if (!isfinite(p.x + p.y + p.z)) {
+			oc[i] = 0x20;
+			rc->sy[i] = 0;
+			continue;
+		}
 		oc[i] = (unsigned char)r_camera_outcode(cam, e);
+		rc->sy[i] = p.z > 0 ? (float)(cam->cy - cam->S * p.y / p.z) : 0;
 	}
 
-	int shade = g->shade;
+	int shade = it->shade;
 	d_ctx *d = &rc->d;
-	d->light = &rc->light;
-	d->S = cam->S;
-	d->cx = cam->cx;
-	d->cy = cam->cy;
-	d->line_rgb[0] = d->line_rgb[1] = d->line_rgb[2] = 1.0f;
-	d->line_bias = shade == PX_SHADE_BW ? 1 - 1e-4 : 1;
-	int na = shade == PX_SHADE_GOURAUD || shade == PX_SHADE_PHONG ? 3 : 0;
-	d->mode = shade == PX_SHADE_GOURAUD ? D_COLOR : shade == PX_SHADE_PHONG ? D_PHONG : D_FLAT;
-
+	d->light = &it->light;
+	d->line_bias = 1;
+	if (pass == R_P_SHADOW) {
+		d->mode = D_SHADOW;
+		shade = PX_SHADE_CONSTANT;
+	}
+	if (shade == PX_SHADE_DOT) {
+		for (uint32_t i = 0; i < g->nverts; i++) {
+			if (oc[i])
+				continue;
+			d_vert v;
+			r_camera_project(cam, rc->eyev + 3 * (size_t)i, &v);
+			d_point(d, v.x, v.y, v.iz, white);
+		}
+		return 1;
+	}
+	if (shade == PX_SHADE_WFBW) {
+		for (uint32_t p = 0; p < g->npolys; p++) {
+			uint32_t n = g->count[p], s = g->start[p];
+			unsigned all = 0x1f, any = 0;
+			for (uint32_t k = 0; k < n; k++) {
+				all &= oc[g->idx[s + k]];
+				any |= oc[g->idx[s + k]];
+			}
+			if (all || off_band(rc, g, s, n, any))
+				continue;
+			draw_poly_edges(rc, g, s, n);
+			rc->polygons++;
+		}
+		return 1;
+	}
+	int na = 0;
+	if (pass != R_P_SHADOW) {
+		if (shade == PX_SHADE_GOURAUD || shade == PX_SHADE_PHONG || shade == PX_SHADE_RSOLID)
+			na = 3;
+		d->mode = shade == PX_SHADE_GOURAUD ? D_COLOR
+		        : shade == PX_SHADE_PHONG || shade == PX_SHADE_RSOLID ? D_PHONG
+		        : shade == PX_SHADE_ALEX ? D_ALEX : D_FLAT;
+	}
 	for (uint32_t p = 0; p < g->npolys; p++) {
 		uint32_t n = g->count[p], s = g->start[p];
 		unsigned all = 0x1f, any = 0;
@@ -163,13 +222,8 @@ int r_draw_geom(r_ctx *rc, const r_geom *g, px_error *err)
 			all &= c;
 			any |= c;
 		}
-		if (all)
+		if (all || (any & 0x20) || off_band(rc, g, s, n, any))
 			continue;
-		if (shade == PX_SHADE_WFBW) {
-			draw_poly_edges(rc, g, s, n);
-			rc->st->polygons++;
-			continue;
-		}
 		px_vec3 fn = xform_normal(nm, g->fnorm + 3 * (size_t)p);
 		px_vec3 cen = px_v3(0, 0, 0);
 		for (uint32_t k = 0; k < n; k++) {
@@ -177,38 +231,55 @@ int r_draw_geom(r_ctx *rc, const r_geom *g, px_error *err)
 			cen = px_v3_add(cen, px_v3(e[0], e[1], e[2]));
 		}
 		cen = px_v3_scale(cen, 1.0 / n);
-		if (!(px_v3_dot(fn, cen) < 0))
-			continue; /* back face, edge-on or degenerate */
-		if (!reserve_poly(rc, n)) {
-			px_seterr(err, PX_EXIT_IO, "out of memory for a polygon of %lu vertices", (unsigned long)n);
-			return 0;
+		double flip = 1;
+		if (pass != R_P_SHADOW) {
+			double f = px_v3_dot(fn, cen);
+			if (!(f < 0)) {
+				if (!(g->two_sided && f > 0))
+					continue; /* back face, edge-on or degenerate */
+				flip = -1;
+				fn = px_v3_scale(fn, -1);
+			}
 		}
-		const px_surface *surf = g->mat ? (g->per_side ? px_material_side(g->mat, p + 1) : &g->mat->base)
-		                                : &default_surface;
+		if (!reserve_poly(rc, n)) 
+			return 0;
+		const px_surface *surf = &default_surface;
+		if (g->mat)
+			surf = g->per_side ? px_material_side(g->mat, g->side ? g->side[p] : p + 1) : &g->mat->base;
 		d->surf = surf;
+		d->fn = fn;
 		r_cvert *cv = rc->cv[0];
 		for (uint32_t k = 0; k < n; k++) {
 			const double *e = rc->eyev + 3 * (size_t)g->idx[s + k];
 			memcpy(cv[k].p, e, sizeof cv[k].p);
 			if (na) {
 				const float *vn = g->cnorm ? g->cnorm + 3 * (size_t)(s + k) : g->vnorm + 3 * (size_t)g->idx[s + k];
-				px_vec3 N = xform_normal(nm, vn);
-				if (shade == PX_SHADE_PHONG) {
+				px_vec3 N = px_v3_scale(xform_normal(nm, vn), flip);
+				if (d->mode == D_PHONG) {
 					cv[k].a[0] = N.x;
 					cv[k].a[1] = N.y;
 					cv[k].a[2] = N.z;
 				} else {
-					r_light_eval(&rc->light, surf, px_v3(e[0], e[1], e[2]), N, cv[k].a);
+					r_light_eval(&it->light, surf, px_v3(e[0], e[1], e[2]), N, cv[k].a);
 				}
 			}
 		}
-		if (shade == PX_SHADE_BW) {
-			d->flat[0] = d->flat[1] = d->flat[2] = 0.0f;
-		} else if (d->mode == D_FLAT) {
-			double col[3];
-			r_light_eval(&rc->light, surf, cen, fn, col);
-			for (int k = 0; k < 3; k++)
-				d->flat[k] = r_tofloat(col[k]);
+		if (pass != R_P_SHADOW) {
+			if (shade == PX_SHADE_BW) {
+				d->flat[0] = d->flat[1] = d->flat[2] = 0.0f;
+				d->ambc[0] = d->ambc[1] = d->ambc[2] = 0.0f;
+			} else if (shade == PX_SHADE_IRRADIANT) {
+				for (int k = 0; k < 3; k++)
+					d->flat[k] = d->ambc[k] = r_tofloat(surf->lum[k]);
+			} else {
+				r_light_ambient(&it->light, surf, d->ambc);
+				if (d->mode == D_FLAT) {
+					double col[3];
+					r_light_eval(&it->light, surf, cen, fn, col);
+					for (int k = 0; k < 3; k++)
+						d->flat[k] = r_tofloat(col[k]);
+				}
+			}
 		}
 		int m = (int)n;
 		if (any) {
@@ -225,23 +296,99 @@ int r_draw_geom(r_ctx *rc, const r_geom *g, px_error *err)
 		}
 		for (int k = 1; k + 1 < m; k++)
 			d_triangle(d, &dv[0], &dv[k], &dv[k + 1]);
-		rc->st->polygons++;
+		rc->polygons++;
 	}
-	if (shade == PX_SHADE_BW) {
-		/* edges after every fill, so no later fill covers them */
+	if (shade == PX_SHADE_BW && pass != R_P_SHADOW) {
+		/* edges after every fill, so no later fill of this object covers them */
+		d->line_bias = 1 - 1e-4;
 		for (uint32_t p = 0; p < g->npolys; p++) {
 			uint32_t n = g->count[p], s = g->start[p];
-			unsigned all = 0x1f;
-			for (uint32_t k = 0; k < n; k++)
+			unsigned all = 0x1f, any = 0;
+			for (uint32_t k = 0; k < n; k++) {
 				all &= oc[g->idx[s + k]];
-			if (all)
+				any |= oc[g->idx[s + k]];
+			}
+			if (all || (any & 0x20) || off_band(rc, g, s, n, any))
 				continue;
 			px_vec3 fn = xform_normal(nm, g->fnorm + 3 * (size_t)p);
 			const double *e = rc->eyev + 3 * (size_t)g->idx[s];
-			if (!(px_v3_dot(fn, px_v3(e[0], e[1], e[2])) < 0))
+			double f = px_v3_dot(fn, px_v3(e[0], e[1], e[2]));
+			if (!(f < 0) && !(g->two_sided && f > 0))
 				continue;
 			draw_poly_edges(rc, g, s, n);
 		}
+		d->line_bias = 1;
+	}
+	return 1;
+}
+
+/*
+ * r_draw_item - one draw operation of the frame in rc's band: sets the
+ * pixel rules of the item (ghost: no depth write; overwrite: no depth
+ * test; transparent: the max rule, no depth write) and dispatches on its
+ * kind and pass. 0 on out of memory.
+ */
+int r_draw_item(r_ctx *rc, const r_frame *f, const r_op *op)
+{
+	const r_item *it = &f->items[op->item];
+	d_ctx *d = &rc->d;
+	d->ztest = !it->overwrite;
+	d->zwrite = !it->ghost && !it->transparent;
+	d->transp = it->transparent;
+	d->raycast = (it->o.flags & PX_F_RAYCAST) != 0;
+	d->light = &it->light;
+	d->line_bias = 1;
+	if (op->pass == R_P_CORONA) {
+		d->transp = 0;
+		r_corona_draw(rc, it);
+		return 1;
+	}
+	if (op->pass == R_P_SHADOW) {
+		memcpy(d->splane, it->splane, sizeof d->splane);
+		d->mode = D_SHADOW;
+		d->raycast = 0;
+		switch (it->kind < 0 ? -it->kind : it->kind) {
+		case R_K_GEOM:
+		case R_K_RAY:
+			return r_draw_geom(rc, it, &it->sg, R_P_SHADOW);
+		case R_K_LINE:
+		case R_K_POINT: {
+			if (!it->has_sp)
+				return 1;
+			double a[3], b[3];
+			memcpy(a, it->sp[0], sizeof a);
+			memcpy(b, it->sp[1], sizeof b);
+			if (it->kind == R_K_LINE) {
+				draw_segment(rc, a, b, r_camera_outcode(rc->cam, a), r_camera_outcode(rc->cam, b), white, white);
+			} else if (!r_camera_outcode(rc->cam, a)) {
+				d_vert v;
+				r_camera_project(rc->cam, a, &v);
+				d_point(d, v.x, v.y, v.iz, white);
+			}
+			return 1;
+		}
+		}
+		return 1;
+	}
+	switch (it->kind) {
+	case R_K_GEOM:
+		return r_draw_geom(rc, it, &it->g, R_P_DRAW);
+	case R_K_RAY:
+		r_ray_draw(rc, it);
+		return 1;
+	case R_K_LINE: {
+		const double *a = it->p[0], *b = it->p[1];
+		draw_segment(rc, a, b, r_camera_outcode(rc->cam, a), r_camera_outcode(rc->cam, b), it->col[0],
+		             it->col[1]);
+		return 1;
+	}
+	case R_K_POINT:
+		if (!r_camera_outcode(rc->cam, it->p[0])) {
+			d_vert v;
+			r_camera_project(rc->cam, it->p[0], &v);
+			d_point(d, v.x, v.y, v.iz, it->col[0]);
+		}
+		return 1;
 	}
 	return 1;
 }

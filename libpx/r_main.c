@@ -1,11 +1,26 @@
 /*
  * r_main.c - one frame through the renderer: definitions, raster, camera,
- * light, and the dispatch of each object to its primitive's front end.
+ * light; every object prepared (decoded, bounded, tessellated, lit,
+ * shadow-projected) into an item; the items ordered into draw
+ * operations; the operations run by each thread on its band of rows;
+ * then -i and -x2 post-processing.
+ *
+ * Order of the operations (the guide's rendering order, ORIGINAL.md's
+ * "How a frame was rendered"):
+ *   1. opaque objects: background, then midground, then foreground; in a
+ *      class by priority, smaller first; within one class and priority
+ *      the objects that both test and write depth front to back by the
+ *      nearest point of their bound (objects whose bound reaches the near
+ *      plane after them), then ghost and overwrite objects in record order;
+ *   2. shadow copies, in record order;
+ *   3. transparent objects and radiant coronas, in record order.
  */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "render_local.h"
 
@@ -14,6 +29,18 @@ void px_render_opts_init(px_render_opts *o)
 	memset(o, 0, sizeof *o);
 	o->w = 640;
 	o->h = 480;
+}
+
+int px_render_threads(const px_render_opts *o)
+{
+	long n = o->threads;
+	if (n <= 0)
+		n = sysconf(_SC_NPROCESSORS_ONLN);
+	if (n < 1)
+		n = 1;
+	if (n > 256)
+		n = 256;
+	return (int)n;
 }
 
 int px_render_take_defs(px_defs *defs, px_frame *fr, px_error *err)
@@ -98,52 +125,141 @@ static int decode(const px_frame *fr, int i, px_object *o, px_error *err)
 	return 1;
 }
 
-/* The shade type actually drawn for o (others stand in as constant). */
-static int shade_drawn(const px_render_opts *opt, px_render_state *st, const px_object *o)
+static int rendered_here(int prim)
 {
-	switch (o->shade) {
-	case PX_SHADE_WFBW: case PX_SHADE_BW: case PX_SHADE_CONSTANT:
-	case PX_SHADE_GOURAUD: case PX_SHADE_PHONG:
-		return o->shade;
-	default: {
-		char msg[160];
-		snprintf(msg, sizeof msg, "frame %d: shade type %s is not rendered yet; drawn as constant"
-		         " (said once)", o->frame, px_shade_name(o->shade));
-		warn(opt, st, R_WARN_SHADE, msg);
-		return PX_SHADE_CONSTANT;
-	}
+	switch (prim) {
+	case PX_POLYGON: case PX_SPATCH: case PX_GEOSPHERE: case PX_GEOCONE: case PX_GEOCYLINDER:
+	case PX_LINE: case PX_PARTICLE: case PX_RADIANT:
+		return 1;
+	default:
+		return 0;
 	}
 }
 
-/* Render object o (record i): polygon or geosphere. 0 with err. */
-static int draw_object(const px_render_opts *opt, px_render_state *st, r_ctx *rc, const px_defs *defs,
-                       const px_frame *fr, int i, const px_object *o, px_error *err)
+/* ---- preparing one object ---- */
+
+typedef struct {
+	const px_render_opts *opt;
+	px_render_state *st;
+	const px_defs *defs;
+	const px_frame *fr;
+	r_frame *f;
+	struct px_render_cache *cache;
+} r_prep;
+
+/* The biplane transform: M's rotation part replaced by the camera's
+ * orientation (local x -> right, y -> up, z -> towards the camera), each
+ * axis keeping the length M gave it; the translation stays. */
+static px_mat4 biplane(const px_mat4 *M, const r_camera *cam)
 {
-	struct px_render_cache *cache = r_cache_get(st);
-	if (!cache) {
-		px_seterr(err, PX_EXIT_IO, "out of memory");
+	px_mat4 B = *M;
+	px_vec3 ax[3] = { cam->right, cam->up, px_v3_scale(cam->fwd, -1) };
+	for (int k = 0; k < 3; k++) {
+		double l = sqrt(M->m[0][k] * M->m[0][k] + M->m[1][k] * M->m[1][k] + M->m[2][k] * M->m[2][k]);
+		B.m[0][k] = ax[k].x * l;
+		B.m[1][k] = ax[k].y * l;
+		B.m[2][k] = ax[k].z * l;
+	}
+	return B;
+}
+
+/* Bound sphere (world centre M c, radius r local, scaled by M's largest
+ * axis) in eye space: sets zmin/bounded, returns 1 when outside the view. */
+static int bound_sphere(r_item *it, const r_camera *cam, const px_mat4 *M, px_vec3 c, double r, px_vec3 *ce_out)
+{
+	double s = 0;
+	for (int k = 0; k < 3; k++) {
+		double l = sqrt(M->m[0][k] * M->m[0][k] + M->m[1][k] * M->m[1][k] + M->m[2][k] * M->m[2][k]);
+		s = l > s ? l : s;
+	}
+	px_mat4 E = px_m4_mul(cam->view, *M);
+	px_vec3 ce = px_m4_point(&E, c);
+	double rw = r * s;
+	it->zmin = ce.z - rw;
+	it->bounded = it->zmin > cam->near;
+	if (ce_out)
+		*ce_out = ce;
+	return r_camera_sphere_out(cam, ce, rw);
+}
+
+/* The eye-space plane of world plane pl, unit normal. */
+static void eye_plane(const r_camera *cam, const double pl[4], double out[4])
+{
+	px_vec3 n = px_v3(pl[0], pl[1], pl[2]);
+	double l = px_v3_len(n);
+	if (!(l > 0)) {
+		out[0] = out[1] = out[2] = 0;
+		out[3] = 1;
+		return;
+	}
+	px_vec3 ne = px_m4_dir(&cam->view, n);
+	px_vec3 t = px_v3(cam->view.m[0][3], cam->view.m[1][3], cam->view.m[2][3]);
+	out[0] = ne.x / l;
+	out[1] = ne.y / l;
+	out[2] = ne.z / l;
+	out[3] = (pl[3] - px_v3_dot(ne, t)) / l;
+}
+
+static void to_eye(const r_camera *cam, const double *w, double *e)
+{
+	px_vec3 p = px_m4_point(&cam->view, px_v3(w[0], w[1], w[2]));
+	e[0] = p.x;
+	e[1] = p.y;
+	e[2] = p.z;
+}
+
+#define OOM(what) do { px_seterr(err, PX_EXIT_IO, "out of memory %s", what); return 0; } while (0)
+
+/*
+ * prepare - turn object o (record i) into item it. Out: it->kind set, or
+ * 0 kind with *culled set when its bound lies outside the view (and it
+ * casts no shadow). 0 with err on a bad reference or out of memory.
+ */
+static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culled, px_error *err)
+{
+	const r_camera *cam = &pp->f->cam;
+	const px_frame *fr = pp->fr;
+	memset(it, 0, sizeof *it);
+	it->o = *o;
+	it->rec = i;
+	*culled = 0;
+	int shade = pp->opt->pencil ? PX_SHADE_WFBW : o->shade;
+	if (!pp->opt->pencil && !px_shade_allowed(o->prim, o->shade)) {
+		px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: shade %s is not allowed for %s", fr->frame, i + 1,
+		          px_shade_name(o->shade), px_prim_name(o->prim));
 		return 0;
 	}
-	int shade = shade_drawn(opt, st, o);
-	const px_material *mat = NULL;
-	if (o->material) {
-		mat = px_defs_material(defs, o->material);
-		if (!mat) {
+	int fine = shade >= PX_SHADE_PDOT && shade <= PX_SHADE_PPHONG;
+	if (fine)
+		shade -= PX_SHADE_PDOT - PX_SHADE_DOT;
+	it->shade = shade;
+	int pointlike = o->prim == PX_LINE || o->prim == PX_PARTICLE;
+	if (o->material && !pointlike) {
+		it->mat = px_defs_material(pp->defs, o->material);
+		if (!it->mat) {
 			px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: %s names material %lu, which is not defined",
 			          fr->frame, i + 1, px_prim_name(o->prim), (unsigned long)o->material);
 			return 0;
 		}
-	} else if (px_shade_needs_material(shade)) {
+	} else if (!pointlike && !pp->opt->pencil && px_shade_needs_material(shade)) {
 		char msg[160];
 		snprintf(msg, sizeof msg, "frame %d: %s with shade %s has no material; drawn white (said once)",
-		         fr->frame, px_prim_name(o->prim), px_shade_name(shade));
-		warn(opt, st, R_WARN_NOMAT, msg);
+		         fr->frame, px_prim_name(o->prim), px_shade_name(o->shade));
+		warn(pp->opt, pp->st, R_WARN_NOMAT, msg);
 	}
+	it->ghost = (o->flags & PX_F_GHOST) != 0;
+	it->overwrite = (o->flags & PX_F_OVERWRITE) != 0;
+	it->transparent = !pp->opt->pencil && (o->flags & PX_F_TRANSPARENT) != 0;
+	int want_shadow = (o->flags & PX_F_SHADOW) && !it->transparent && !pp->opt->no_shadows && !pp->opt->pencil;
 	px_mat4 M = px_object_matrix(o);
-	r_geom g;
-	int outside = 0;
-	if (o->prim == PX_POLYGON) {
-		const px_mesh *m = o->mesh ? px_defs_mesh(defs, o->mesh) : NULL;
+	px_vec3 ce = px_v3(0, 0, 0);
+	int out = 0;
+	int filled = shade != PX_SHADE_DOT && shade != PX_SHADE_WFBW;
+	int ray = !pp->opt->pencil && (o->flags & PX_F_RAYCAST) && filled;
+	it->kind = R_K_GEOM;
+	switch (o->prim) {
+	case PX_POLYGON: {
+		const px_mesh *m = o->mesh ? px_defs_mesh(pp->defs, o->mesh) : NULL;
 		if (!m) {
 			if (o->mesh)
 				px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: polygon names mesh %lu, which is not defined",
@@ -152,61 +268,363 @@ static int draw_object(const px_render_opts *opt, px_render_state *st, r_ctx *rc
 				px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: polygon has no mesh", fr->frame, i + 1);
 			return 0;
 		}
-		if (!r_mesh_geom(cache, m, &rc->cam, &M, &g, &outside)) {
-			px_seterr(err, PX_EXIT_IO, "out of memory for mesh %lu", (unsigned long)o->mesh);
+		if (o->flags & PX_F_BIPLANE)
+			M = biplane(&M, cam);
+		if (!r_mesh_geom(pp->cache, m, cam, &M, &it->g, &out))
+			OOM("for a mesh");
+		/* zmin from the bound box corners */
+		px_mat4 E = px_m4_mul(cam->view, M);
+		double zmin = INFINITY;
+		px_vec3 sum = px_v3(0, 0, 0);
+		for (uint32_t v = 0; v < m->nverts && v < 64; v++) {
+			px_vec3 e = px_m4_point(&E, px_v3(m->verts[3 * v], m->verts[3 * v + 1], m->verts[3 * v + 2]));
+			sum = px_v3_add(sum, e);
+		}
+		ce = m->nverts ? px_v3_scale(sum, 1.0 / (m->nverts < 64 ? m->nverts : 64)) : sum;
+		for (uint32_t v = 0; v < m->nverts; v++) {
+			double z = E.m[2][0] * m->verts[3 * v] + E.m[2][1] * m->verts[3 * v + 1] +
+			           E.m[2][2] * m->verts[3 * v + 2] + E.m[2][3];
+			zmin = z < zmin ? z : zmin;
+		}
+		it->zmin = zmin;
+		it->bounded = zmin > cam->near;
+		ray = 0;
+		break;
+	}
+	case PX_SPATCH: {
+		const px_grid *gr = o->mesh ? px_defs_grid(pp->defs, o->mesh) : NULL;
+		if (!gr) {
+			px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: spatch names grid %lu, which is not defined",
+			          fr->frame, i + 1, (unsigned long)o->mesh);
 			return 0;
 		}
-	} else {
-		if (!r_sphere_geom(cache, o->axis, &rc->cam, &M, &g, &outside)) {
-			px_seterr(err, PX_EXIT_IO, "out of memory tessellating a geosphere");
-			return 0;
+		/* bound: the control points' sphere (the Catmull-Rom surface stays
+		 * within 1.25 times their spread around their centre) */
+		size_t n = (size_t)gr->rows * gr->cols;
+		double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY };
+		for (size_t k = 0; k < n; k++)
+			for (int j = 0; j < 3; j++) {
+				lo[j] = fmin(lo[j], gr->pts[3 * k + j]);
+				hi[j] = fmax(hi[j], gr->pts[3 * k + j]);
+			}
+		px_vec3 c = px_v3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+		double r = 1.25 * px_v3_len(px_v3(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2])) / 2;
+		out = bound_sphere(it, cam, &M, c, r, &ce);
+		if (!out || want_shadow) {
+			if (!r_spatch_tess(gr, cam, &M, fine, &it->g))
+				OOM("tessellating a spatch");
+		}
+		it->g.per_side = 1;
+		ray = 0;
+		break;
+	}
+	case PX_GEOSPHERE:
+	case PX_GEOCONE:
+	case PX_GEOCYLINDER: {
+		double r;
+		if (o->prim == PX_GEOSPHERE) {
+			r = fmax(fabs(o->axis[0]), fmax(fabs(o->axis[1]), fabs(o->axis[2])));
+			it->qa[0] = o->axis[0];
+			it->qa[1] = o->axis[1];
+			it->qa[2] = o->axis[2];
+		} else {
+			double rb = o->prim == PX_GEOCONE ? o->bottom_radius : o->radius;
+			double rt = o->prim == PX_GEOCONE ? o->top_radius : o->radius;
+			it->qa[0] = rb;
+			it->qa[1] = rt;
+			it->qa[2] = o->length;
+			r = sqrt(fmax(rb * rb, rt * rt) + o->length * o->length / 4);
+		}
+		it->quadric = o->prim;
+		out = bound_sphere(it, cam, &M, px_v3(0, 0, 0), r, &ce);
+		if ((!out && !ray) || want_shadow) {
+			int ok = o->prim == PX_GEOSPHERE ? r_sphere_tess(o->axis, cam, &M, fine, &it->g)
+			         : r_cone_tess(it->qa[0], it->qa[1], it->qa[2], cam, &M, fine, &it->g);
+			if (!ok)
+				OOM("tessellating a quadric");
+		}
+		if (ray && !out) {
+			it->kind = R_K_RAY;
+			if (!r_ray_setup(it, cam, &M))
+				out = 1;
+		}
+		break;
+	}
+	case PX_RADIANT: {
+		it->ri = fabs(o->inner_radius);
+		it->ro = fabs(o->outer_radius);
+		M = px_m4_translate(o->location[0], o->location[1], o->location[2]);
+		out = bound_sphere(it, cam, &M, px_v3(0, 0, 0), fmax(it->ri, it->ro), &ce);
+		if (!out && !(o->flags & PX_F_HOLLOW)) {
+			if (filled && !pp->opt->pencil) {
+				/* the inner sphere is exact, so its outline meets the corona's inner edge */
+				it->kind = R_K_RAY;
+				it->quadric = PX_GEOSPHERE;
+				it->qa[0] = it->qa[1] = it->qa[2] = it->ri;
+				if (!r_ray_setup(it, cam, &M))
+					it->kind = R_K_GEOM;
+			} else {
+				double ax[3] = { it->ri, it->ri, it->ri };
+				if (!r_sphere_tess(ax, cam, &M, 0, &it->g))
+					OOM("tessellating a radiant");
+			}
+		}
+		if (!out && (shade == PX_SHADE_IRRADIANT || shade == PX_SHADE_RSOLID) && it->mat && it->ro > it->ri) {
+			it->corona = 1;
+			for (int k = 0; k < 3; k++)
+				it->lum[k] = (float)it->mat->base.lum[k];
+			r_corona_setup(it, cam);
+		}
+		want_shadow = 0;
+		break;
+	}
+	case PX_LINE:
+	case PX_PARTICLE: {
+		it->kind = o->prim == PX_LINE ? R_K_LINE : R_K_POINT;
+		const double *w0 = o->prim == PX_LINE ? o->point : o->location;
+		const double *w1 = o->prim == PX_LINE ? o->point + 3 : o->location;
+		to_eye(cam, w0, it->p[0]);
+		to_eye(cam, w1, it->p[1]);
+		int gour = shade == PX_SHADE_GOURAUD;
+		for (int k = 0; k < 3; k++) {
+			it->col[0][k] = gour ? r_tofloat(o->color[k]) : 1.0f;
+			it->col[1][k] = gour ? r_tofloat(o->prim == PX_LINE ? o->color[3 + k] : o->color[k]) : 1.0f;
+		}
+		unsigned c0 = r_camera_outcode(cam, it->p[0]), c1 = r_camera_outcode(cam, it->p[1]);
+		out = (c0 & c1) != 0;
+		it->zmin = fmin(it->p[0][2], it->p[1][2]);
+		it->bounded = it->zmin > cam->near;
+		ce = px_v3(it->p[0][0], it->p[0][1], it->p[0][2]);
+		break;
+	}
+	}
+	r_light_for_object(&pp->f->light, ce, &it->light);
+	it->g.mat = it->mat;
+	if (o->prim == PX_POLYGON || o->prim == PX_SPATCH)
+		it->g.per_side = 1;
+	if (o->prim != PX_POLYGON)
+		it->g.M = M;
+	if (want_shadow) {
+		eye_plane(cam, o->shadow, it->splane);
+		if (it->kind == R_K_LINE || it->kind == R_K_POINT) {
+			double s0[3], s1[3];
+			const double *w0 = o->prim == PX_LINE ? o->point : o->location;
+			const double *w1 = o->prim == PX_LINE ? o->point + 3 : o->location;
+			if (r_shadow_point(w0, o->shadow, &pp->f->light, s0) && r_shadow_point(w1, o->shadow, &pp->f->light, s1)) {
+				to_eye(cam, s0, it->sp[0]);
+				to_eye(cam, s1, it->sp[1]);
+				it->has_sp = 1;
+			}
+		} else if (it->g.nverts) {
+			if (!r_shadow_geom(&it->g, o->shadow, &pp->f->light, &it->sg))
+				OOM("for a shadow");
 		}
 	}
-	if (outside) {
-		rc->st->culled++;
-		return 1;
+	if (out) {
+		*culled = 1;
+		if (!it->sg.npolys && !it->has_sp)
+			it->kind = 0;
+		else
+			it->kind = -it->kind; /* only the shadow is drawn */
 	}
-	g.mat = mat;
-	g.shade = shade;
-	rc->st->drawn++;
-	return r_draw_geom(rc, &g, err);
+	return 1;
 }
+
+static void item_free(r_item *it)
+{
+	r_geom_free(&it->g);
+	free(it->sg.ov);
+	it->sg.ov = NULL;
+}
+
+/* ---- ordering ---- */
+
+static const r_item *sort_items;
+
+static int op_cmp(const void *pa, const void *pb)
+{
+	const r_item *a = &sort_items[((const r_op *)pa)->item], *b = &sort_items[((const r_op *)pb)->item];
+	if (a->o.order != b->o.order)
+		return a->o.order < b->o.order ? -1 : 1;
+	if (a->o.priority != b->o.priority)
+		return a->o.priority < b->o.priority ? -1 : 1;
+	int sa = a->ghost || a->overwrite, sb = b->ghost || b->overwrite;
+	if (sa != sb)
+		return sa < sb ? -1 : 1;
+	if (!sa) {
+		if (a->bounded != b->bounded)
+			return a->bounded ? -1 : 1;
+		if (a->bounded && a->zmin != b->zmin)
+			return a->zmin < b->zmin ? -1 : 1;
+	}
+	return a->rec < b->rec ? -1 : a->rec > b->rec;
+}
+
+static int build_ops(r_frame *f)
+{
+	f->ops = malloc(sizeof *f->ops * (3 * (size_t)f->nitems + 1));
+	if (!f->ops)
+		return 0;
+	int n = 0;
+	for (int i = 0; i < f->nitems; i++)
+		if (f->items[i].kind > 0 && !f->items[i].transparent)
+			f->ops[n++] = (r_op){ i, R_P_DRAW };
+	sort_items = f->items;
+	qsort(f->ops, (size_t)n, sizeof *f->ops, op_cmp);
+	for (int i = 0; i < f->nitems; i++)
+		if (f->items[i].kind && (f->items[i].sg.npolys || f->items[i].has_sp))
+			f->ops[n++] = (r_op){ i, R_P_SHADOW };
+	for (int i = 0; i < f->nitems; i++) {
+		if (f->items[i].kind > 0 && f->items[i].transparent)
+			f->ops[n++] = (r_op){ i, R_P_DRAW };
+		if (f->items[i].kind > 0 && f->items[i].corona)
+			f->ops[n++] = (r_op){ i, R_P_CORONA };
+	}
+	f->nops = n;
+	return 1;
+}
+
+/* ---- threads ---- */
+
+typedef struct {
+	pthread_mutex_t mu;
+	int rows_done;
+	const px_render_opts *opt;
+	int frame;
+} r_shared;
+
+typedef struct {
+	const r_frame *f;
+	r_shared *sh;
+	r_ctx rc;
+	int ok;
+} r_worker;
 
 static void ctx_free(r_ctx *rc)
 {
 	free(rc->eyev);
+	free(rc->sy);
 	free(rc->outc);
 	for (int i = 0; i < 3; i++)
 		free(rc->cv[i]);
 	free(rc->dv);
 }
 
-/*
- * px_render_frame - see render.h. Records drawn are removed in one pass
- * at the end, keeping the order of the rest.
- */
-int px_render_frame(const px_render_opts *opt, px_defs *defs, px_frame *fr, px_raster *r, px_error *err)
+/* Run every operation in the worker's band. */
+static void *work(void *arg)
 {
-	double t0 = now();
-	px_render_state local = { 0 };
-	px_render_state *st = opt->state ? opt->state : &local;
-	memset(&st->stats, 0, sizeof st->stats);
-	r_ctx rc;
-	memset(&rc, 0, sizeof rc);
-	rc.st = &st->stats;
-	d_ctx *d = &rc.d;
-	d->w = r->w;
-	d->h = r->h;
-	d->r = px_raster_plane(r, "R");
-	d->g = px_raster_plane(r, "G");
-	d->b = px_raster_plane(r, "B");
-	d->al = px_raster_plane(r, "A");
-	d->z = px_raster_plane(r, "Z");
-	if (!d->r || !d->g || !d->b || !d->al || !d->z) {
+	r_worker *wk = arg;
+	const r_frame *f = wk->f;
+	wk->ok = 1;
+	for (int k = 0; k < f->nops && wk->ok; k++)
+		if (f->items[f->ops[k].item].kind != 0 || f->ops[k].pass == R_P_SHADOW)
+			wk->ok = r_draw_item(&wk->rc, f, &f->ops[k]);
+	r_shared *sh = wk->sh;
+	if (sh->opt->progress) {
+		pthread_mutex_lock(&sh->mu);
+		sh->rows_done += wk->rc.d.y1 - wk->rc.d.y0;
+		sh->opt->progress(sh->opt->progress_ctx, sh->frame, sh->rows_done, f->h);
+		pthread_mutex_unlock(&sh->mu);
+	}
+	return NULL;
+}
+
+static void ctx_init(r_ctx *rc, const r_frame *f, int y0, int y1)
+{
+	memset(rc, 0, sizeof *rc);
+	rc->cam = &f->cam;
+	d_ctx *d = &rc->d;
+	d->w = f->w;
+	d->h = f->h;
+	d->y0 = y0;
+	d->y1 = y1;
+	d->interlace = f->interlace;
+	d->r = f->r;
+	d->g = f->g;
+	d->b = f->b;
+	d->al = f->al;
+	d->z = f->z;
+	d->amb = f->amb;
+	d->S = f->cam.S;
+	d->cx = f->cam.cx;
+	d->cy = f->cam.cy;
+	d->ztest = d->zwrite = 1;
+	d->line_bias = 1;
+}
+
+/* Run the frame's operations on n bands; 0 on out of memory. */
+static int run_bands(const px_render_opts *opt, r_frame *f, int n, int frame, px_render_stats *st)
+{
+	if (n > f->h)
+		n = f->h;
+	if (n < 1)
+		n = 1;
+	r_worker *wk = calloc((size_t)n, sizeof *wk);
+	pthread_t *th = calloc((size_t)n, sizeof *th);
+	char *started = calloc((size_t)n, 1);
+	if (!wk || !th || !started) {
+		free(wk);
+		free(th);
+		free(started);
+		return 0;
+	}
+	r_shared sh;
+	pthread_mutex_init(&sh.mu, NULL);
+	sh.rows_done = 0;
+	sh.opt = opt;
+	sh.frame = frame;
+	for (int k = 0; k < n; k++) {
+		wk[k].f = f;
+		wk[k].sh = &sh;
+		ctx_init(&wk[k].rc, f, (int)((long)f->h * k / n), (int)((long)f->h * (k + 1) / n));
+	}
+	for (int k = 1; k < n; k++)
+		started[k] = pthread_create(&th[k], NULL, work, &wk[k]) == 0;
+	work(&wk[0]);
+	for (int k = 1; k < n; k++) {
+		if (started[k])
+			pthread_join(th[k], NULL);
+		else
+			work(&wk[k]); /* no thread: the same band, here */
+	}
+	int ok = 1;
+	for (int k = 0; k < n; k++) {
+		ok &= wk[k].ok;
+		st->pixels += wk[k].rc.d.pixels;
+		st->shadowed += wk[k].rc.d.shadowed;
+		ctx_free(&wk[k].rc);
+	}
+	st->threads = n;
+	pthread_mutex_destroy(&sh.mu);
+	free(wk);
+	free(th);
+	free(started);
+	return ok;
+}
+
+/* ---- the frame ---- */
+
+/*
+ * render_into - draw the frame's objects into raster r (R G B A Z), with
+ * the camera set up for r's size. used[i] is set for every record drawn.
+ */
+static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *defs, px_frame *fr, px_raster *r,
+                       unsigned char *used, px_error *err)
+{
+	r_frame f;
+	memset(&f, 0, sizeof f);
+	f.w = r->w;
+	f.h = r->h;
+	f.interlace = opt->interlace;
+	f.r = px_raster_plane(r, "R");
+	f.g = px_raster_plane(r, "G");
+	f.b = px_raster_plane(r, "B");
+	f.al = px_raster_plane(r, "A");
+	f.z = px_raster_plane(r, "Z");
+	if (!f.r || !f.g || !f.b || !f.al || !f.z) {
 		px_seterr(err, PX_EXIT_INTERNAL, "frame %d: raster lacks one of the planes R G B A Z", fr->frame);
 		return 0;
 	}
-
 	/* the first camera and the first non-beam light */
 	px_object cam, light;
 	int have_cam = 0, have_light = 0;
@@ -229,7 +647,7 @@ int px_render_frame(const px_render_opts *opt, px_defs *defs, px_frame *fr, px_r
 	if (!have_light)
 		px_object_init(&light, PX_LIGHT);
 	int up_fixed;
-	if (!r_camera_setup(&rc.cam, &cam, r->w, r->h, fr->frame, &up_fixed, err))
+	if (!r_camera_setup(&f.cam, &cam, r->w, r->h, fr->frame, &up_fixed, err))
 		return 0;
 	if (up_fixed) {
 		char msg[160];
@@ -237,47 +655,152 @@ int px_render_frame(const px_render_opts *opt, px_defs *defs, px_frame *fr, px_r
 		         "using the world axis least parallel to it (said once)", fr->frame);
 		warn(opt, st, R_WARN_UP, msg);
 	}
-	r_light_setup(&rc.light, &light, &rc.cam);
+	r_light_setup(&f.light, &light, &f.cam);
 
+	r_prep pp = { opt, st, defs, fr, &f, r_cache_get(st) };
+	if (!pp.cache)
+		OOM("");
+	int cap = 0;
+	for (int i = 0; i < fr->n; i++)
+		cap += rendered_here(obj_prim(&fr->rec[i]));
+	f.items = calloc((size_t)cap + 1, sizeof *f.items);
+	size_t npx = (size_t)r->w * (size_t)r->h;
+	f.amb = malloc(3 * sizeof(float) * (npx ? npx : 1));
+	int ok = f.items && f.amb;
+	if (!ok)
+		px_seterr(err, PX_EXIT_IO, "out of memory for frame %d", fr->frame);
+	for (int i = 0; i < fr->n && ok; i++) {
+		int prim = obj_prim(&fr->rec[i]);
+		if (!prim)
+			continue;
+		if (!rendered_here(prim)) {
+			if (prim != PX_CAMERA && prim != PX_LIGHT)
+				st->stats.passed++;
+			continue;
+		}
+		px_object o;
+		int culled;
+		ok = decode(fr, i, &o, err) && prepare(&pp, i, &o, &f.items[f.nitems], &culled, err);
+		if (!ok)
+			break;
+		used[i] = 1;
+		st->stats.drawn++;
+		st->stats.culled += culled;
+		const r_item *it = &f.items[f.nitems];
+		st->stats.polygons += it->kind > 0 ? it->g.npolys : 0;
+		f.nitems++;
+	}
+	if (ok) {
+		for (size_t k = 0; k < npx; k++) {
+			float a = f.al[k] > 0 ? f.al[k] : 1;
+			f.amb[3 * k] = f.r[k] / a;
+			f.amb[3 * k + 1] = f.g[k] / a;
+			f.amb[3 * k + 2] = f.b[k] / a;
+		}
+		ok = build_ops(&f);
+		if (!ok)
+			px_seterr(err, PX_EXIT_IO, "out of memory for frame %d", fr->frame);
+	}
+	if (ok && !run_bands(opt, &f, px_render_threads(opt), fr->frame, &st->stats)) {
+		px_seterr(err, PX_EXIT_IO, "out of memory drawing frame %d", fr->frame);
+		ok = 0;
+	}
+	for (int k = 0; k < f.nitems; k++)
+		item_free(&f.items[k]);
+	free(f.items);
+	free(f.ops);
+	free(f.amb);
+	return ok;
+}
+
+/* -i: every odd row becomes a copy of the even row above it. */
+static void fill_interlaced(px_raster *r)
+{
+	for (int p = 0; p < r->nplanes; p++)
+		for (int y = 1; y < r->h; y += 2)
+			memcpy(r->plane[p].data + (size_t)y * r->w, r->plane[p].data + (size_t)(y - 1) * r->w,
+			       sizeof(float) * (size_t)r->w);
+}
+
+/*
+ * render_half - -x2: the frame is drawn into a raster of half the width
+ * and height (rounded up) whose pixels start as the input's pixels (2x,
+ * 2y); every half-size pixel the drawing changed is then copied into its
+ * 2x2 block of r. Pixels left alone keep r's full resolution.
+ */
+static int render_half(const px_render_opts *opt, px_render_state *st, px_defs *defs, px_frame *fr, px_raster *r,
+                       unsigned char *used, px_error *err)
+{
+	int hw = (r->w + 1) / 2, hh = (r->h + 1) / 2;
+	px_raster *h = px_raster_new(hw, hh, "R G B A Z", err);
+	px_raster *h0 = h ? px_raster_new(hw, hh, "R G B A Z", err) : NULL;
+	if (!h0) {
+		px_raster_free(h);
+		return 0;
+	}
+	static const char *names[] = { "R", "G", "B", "A", "Z" };
+	float *full[5], *half[5], *orig[5];
+	for (int k = 0; k < 5; k++) {
+		full[k] = px_raster_plane(r, names[k]);
+		half[k] = px_raster_plane(h, names[k]);
+		orig[k] = px_raster_plane(h0, names[k]);
+		for (int y = 0; y < hh; y++)
+			for (int x = 0; x < hw; x++)
+				half[k][(size_t)y * hw + x] = orig[k][(size_t)y * hw + x] = full[k][(size_t)(2 * y) * r->w + 2 * x];
+	}
+	int ok = render_into(opt, st, defs, fr, h, used, err);
+	if (ok && opt->interlace)
+		fill_interlaced(h);
+	if (ok)
+		for (int y = 0; y < r->h; y++)
+			for (int x = 0; x < r->w; x++) {
+				size_t s = (size_t)(y / 2) * hw + x / 2;
+				int changed = 0;
+				for (int k = 0; k < 5; k++)
+					changed |= memcmp(&half[k][s], &orig[k][s], sizeof(float)) != 0;
+				if (changed)
+					for (int k = 0; k < 5; k++)
+						full[k][(size_t)y * r->w + x] = half[k][s];
+			}
+	px_raster_free(h);
+	px_raster_free(h0);
+	return ok;
+}
+
+/*
+ * px_render_frame - see render.h. Records drawn are removed in one pass
+ * at the end, keeping the order of the rest.
+ */
+int px_render_frame(const px_render_opts *opt, px_defs *defs, px_frame *fr, px_raster *r, px_error *err)
+{
+	double t0 = now();
+	px_render_state local = { 0 };
+	px_render_state *st = opt->state ? opt->state : &local;
+	memset(&st->stats, 0, sizeof st->stats);
 	unsigned char *used = calloc((size_t)fr->n + 1, 1);
 	if (!used) {
 		px_seterr(err, PX_EXIT_IO, "out of memory");
 		return 0;
 	}
-	int ok = 1;
-	for (int i = 0; i < fr->n && ok; i++) {
-		int prim = obj_prim(&fr->rec[i]);
-		if (!prim)
-			continue;
-		switch (prim) {
-		case PX_POLYGON:
-		case PX_GEOSPHERE: {
-			px_object o;
-			ok = decode(fr, i, &o, err) && draw_object(opt, st, &rc, defs, fr, i, &o, err);
-			used[i] = 1;
-			break;
-		}
-		case PX_CAMERA:
-		case PX_LIGHT:
-			break;
-		default:
-			/* geocone, geocylinder, spatch, line, particle, radiant: not yet;
-			 * sbfast belongs to px-sbfast */
-			st->stats.passed++;
-			break;
-		}
+	int ok;
+	if (opt->half) {
+		ok = render_half(opt, st, defs, fr, r, used, err);
+	} else {
+		ok = render_into(opt, st, defs, fr, r, used, err);
+		if (ok && opt->interlace)
+			fill_interlaced(r);
 	}
-	int j = 0;
-	for (int i = 0; i < fr->n; i++) {
-		if (used[i])
-			free(fr->rec[i].data);
-		else
-			fr->rec[j++] = fr->rec[i];
+	if (ok) {
+		int j = 0;
+		for (int i = 0; i < fr->n; i++) {
+			if (used[i])
+				free(fr->rec[i].data);
+			else
+				fr->rec[j++] = fr->rec[i];
+		}
+		fr->n = j;
 	}
-	fr->n = j;
 	free(used);
-	st->stats.pixels = d->pixels;
-	ctx_free(&rc);
 	if (st == &local)
 		px_render_state_free(&local);
 	st->stats.seconds = now() - t0;

@@ -22,11 +22,6 @@ typedef struct {
 struct px_render_cache {
 	uint32_t cap;
 	r_meshinfo **mesh;        /* by definition id */
-	/* geosphere scratch */
-	double *sv;
-	float *svn, *sfn;
-	uint32_t *scount, *sstart, *sidx;
-	size_t svcap, svncap, sfncap, scountcap, sstartcap, sidxcap;
 };
 
 struct px_render_cache *r_cache_get(px_render_state *st)
@@ -48,24 +43,18 @@ void px_render_state_free(px_render_state *s)
 			free(c->mesh[i]);
 		}
 	free(c->mesh);
-	free(c->sv);
-	free(c->svn);
-	free(c->sfn);
-	free(c->scount);
-	free(c->sstart);
-	free(c->sidx);
 	free(c);
 	s->cache = NULL;
 }
 
-/* Newell normal of polygon p in reversed (front) order: length = 2 area. */
-static px_vec3 front_newell(const px_mesh *m, uint32_t p)
+/* Newell normal of the polygon idx[s..s+n-1] in reversed (front) order:
+ * length = 2 area. */
+px_vec3 r_front_newell(const double *verts, const uint32_t *idx, uint32_t s, uint32_t n)
 {
-	uint32_t n = m->count[p], s = m->start[p];
 	double x = 0, y = 0, z = 0;
 	for (uint32_t k = 0; k < n; k++) {
-		const double *a = m->verts + 3 * (size_t)m->idx[s + k];
-		const double *b = m->verts + 3 * (size_t)m->idx[s + (k + 1) % n];
+		const double *a = verts + 3 * (size_t)idx[s + k];
+		const double *b = verts + 3 * (size_t)idx[s + (k + 1) % n];
 		x += (a[1] - b[1]) * (a[2] + b[2]);
 		y += (a[2] - b[2]) * (a[0] + b[0]);
 		z += (a[0] - b[0]) * (a[1] + b[1]);
@@ -73,7 +62,7 @@ static px_vec3 front_newell(const px_mesh *m, uint32_t p)
 	return px_v3(-x, -y, -z);
 }
 
-static void put3(float *f, px_vec3 v)
+void r_put3(float *f, px_vec3 v)
 {
 	f[0] = r_tofloat(v.x);
 	f[1] = r_tofloat(v.y);
@@ -114,8 +103,8 @@ static int compute_info(r_meshinfo *mi, const px_mesh *m)
 		return 0;
 	}
 	for (uint32_t p = 0; p < m->npolys; p++) {
-		raw[p] = front_newell(m, p);
-		put3(mi->fnorm + 3 * (size_t)p, px_v3_norm(raw[p]));
+		raw[p] = r_front_newell(m->verts, m->idx, m->start[p], m->count[p]);
+		r_put3(mi->fnorm + 3 * (size_t)p, px_v3_norm(raw[p]));
 	}
 	/* polygons around each vertex, as offsets into adj */
 	for (uint32_t i = 0; i < m->nindices; i++)
@@ -145,12 +134,13 @@ static int compute_info(r_meshinfo *mi, const px_mesh *m)
 				if (q == prev)
 					continue; /* a polygon naming the vertex twice counts once */
 				prev = q;
-				if (px_v3_dot(px_v3_norm(raw[q]), np) >= R_CREASE_COS)
+				const float *uq = mi->fnorm + 3 * (size_t)q; /* unit normal of q */
+				if (uq[0] * np.x + uq[1] * np.y + uq[2] * np.z >= R_CREASE_COS)
 					sum = px_v3_add(sum, raw[q]);
 			}
 			if (!(px_v3_len(sum) > 0) || !isfinite(px_v3_len(sum)))
 				sum = np;
-			put3(mi->cnorm + 3 * (size_t)c, px_v3_norm(sum));
+			r_put3(mi->cnorm + 3 * (size_t)c, px_v3_norm(sum));
 		}
 	}
 	free(raw);
@@ -233,128 +223,3 @@ int r_mesh_geom(struct px_render_cache *c, const px_mesh *m, const r_camera *cam
 	return 1;
 }
 
-static int grow(void **p, size_t *cap, size_t n, size_t size)
-{
-	return r_reserve(p, cap, n ? n : 1, size);
-}
-
-/*
- * r_sphere_geom - tessellate a geosphere for the camera.
- * In: semi-axes ax[3] along local x y z, local -> world M. The number of
- * segments around follows the projected size: with r_px the projected
- * radius in pixels of the largest axis, n = ceil(pi / acos(1 - 0.25 /
- * r_px)) (0.25 px chord error), clamped to 8..1024, and n/2 latitude
- * bands from the +y pole. Normals are analytic, (x/a2, y/b2, z/c2).
- * Out: g pointing into the cache's scratch; *outside = 1 when the bound
- * lies outside the frustum (then nothing is tessellated). 0 on oom.
- */
-int r_sphere_geom(struct px_render_cache *c, const double ax_in[3], const r_camera *cam, const px_mat4 *M,
-                  r_geom *g, int *outside)
-{
-	double ax[3] = { fabs(ax_in[0]), fabs(ax_in[1]), fabs(ax_in[2]) };
-	memset(g, 0, sizeof *g);
-	g->M = *M;
-	px_mat4 E = px_m4_mul(cam->view, *M);
-	px_vec3 ce = px_m4_point(&E, px_v3(0, 0, 0));
-	double frob = 0, rmax = 0;
-	for (int k = 0; k < 3; k++) {
-		px_vec3 col = px_v3(M->m[0][k] * ax[k], M->m[1][k] * ax[k], M->m[2][k] * ax[k]);
-		double l = px_v3_len(col);
-		frob += l * l;
-		if (l > rmax)
-			rmax = l;
-	}
-	double rb = sqrt(frob);
-	double cq[3] = { ce.x, ce.y, ce.z };
-	*outside = 0;
-	for (int k = 0; k < 5; k++) {
-		const double *q = cam->plane[k];
-		if (q[0] * cq[0] + q[1] * cq[1] + q[2] * cq[2] + q[3] < -rb) {
-			*outside = 1;
-			return 1;
-		}
-	}
-	int n = 1024;
-	if (ce.z > rmax) {
-		double rpx = cam->S * rmax / ce.z;
-		double e = 0.25;
-		if (rpx <= e)
-			n = 8;
-		else {
-			double nn = ceil(PX_PI / acos(1 - e / rpx));
-			n = !(nn < 1024) ? 1024 : nn < 8 ? 8 : (int)nn;
-		}
-	}
-	int nb = n / 2;
-	size_t nv = (size_t)(nb - 1) * n + 2, np = (size_t)n * nb, ni = (size_t)n * (nb - 2) * 4 + (size_t)n * 6;
-	if (!grow((void **)&c->sv, &c->svcap, 3 * nv, sizeof(double)) ||
-	    !grow((void **)&c->svn, &c->svncap, 3 * nv, sizeof(float)) ||
-	    !grow((void **)&c->sfn, &c->sfncap, 3 * np, sizeof(float)) ||
-	    !grow((void **)&c->scount, &c->scountcap, np, sizeof(uint32_t)) ||
-	    !grow((void **)&c->sstart, &c->sstartcap, np, sizeof(uint32_t)) ||
-	    !grow((void **)&c->sidx, &c->sidxcap, ni, sizeof(uint32_t)))
-		return 0;
-	double a = ax[0], b = ax[1], cc = ax[2];
-	double wx = b * b * cc * cc, wy = a * a * cc * cc, wz = a * a * b * b;
-	size_t v = 0;
-	for (int i = 0; i <= nb; i++) {
-		double th = PX_PI * i / nb, st = sin(th), ct = cos(th);
-		int ring = i == 0 || i == nb ? 1 : n;
-		if (i == 0)
-			st = 0, ct = 1;
-		if (i == nb)
-			st = 0, ct = -1;
-		for (int j = 0; j < ring; j++) {
-			double ph = 2 * PX_PI * j / n;
-			double x = a * st * cos(ph), y = b * ct, z = cc * st * sin(ph);
-			c->sv[3 * v] = x;
-			c->sv[3 * v + 1] = y;
-			c->sv[3 * v + 2] = z;
-			put3(c->svn + 3 * v, px_v3_norm(px_v3(x * wx, y * wy, z * wz)));
-			v++;
-		}
-	}
-	/* vertex number of ring i (1..nb-1), column j */
-#define SV(i, j) ((uint32_t)(1 + (size_t)((i) - 1) * n + (size_t)((j) % n)))
-	uint32_t south = (uint32_t)(nv - 1);
-	size_t p = 0, k = 0;
-	for (int i = 0; i < nb; i++)
-		for (int j = 0; j < n; j++) {
-			/* clockwise seen from outside */
-			c->sstart[p] = (uint32_t)k;
-			if (i == 0) {
-				c->sidx[k++] = 0;
-				c->sidx[k++] = SV(1, j);
-				c->sidx[k++] = SV(1, j + 1);
-			} else if (i == nb - 1) {
-				c->sidx[k++] = SV(i, j);
-				c->sidx[k++] = south;
-				c->sidx[k++] = SV(i, j + 1);
-			} else {
-				c->sidx[k++] = SV(i, j);
-				c->sidx[k++] = SV(i + 1, j);
-				c->sidx[k++] = SV(i + 1, j + 1);
-				c->sidx[k++] = SV(i, j + 1);
-			}
-			c->scount[p] = (uint32_t)(k - c->sstart[p]);
-			p++;
-		}
-#undef SV
-	px_mesh tmp = { 0 };
-	tmp.verts = c->sv;
-	tmp.count = c->scount;
-	tmp.start = c->sstart;
-	tmp.idx = c->sidx;
-	for (size_t q = 0; q < p; q++)
-		put3(c->sfn + 3 * q, px_v3_norm(front_newell(&tmp, (uint32_t)q)));
-	g->nverts = (uint32_t)nv;
-	g->npolys = (uint32_t)p;
-	g->verts = c->sv;
-	g->count = c->scount;
-	g->start = c->sstart;
-	g->idx = c->sidx;
-	g->fnorm = c->sfn;
-	g->vnorm = c->svn;
-	g->per_side = 0;
-	return 1;
-}

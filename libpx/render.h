@@ -1,15 +1,20 @@
 /*
  * render.h - the scanline z-buffer renderer behind px-raster.
  *
- *   px_render_opts_init(o)                    defaults: 640x480, silent, no state
+ *   px_render_opts_init(o)                    defaults: 640x480, all cores, silent, no state
  *   px_render_take_defs(defs, fr, err)        keep every definition record of fr (pre and rec) in defs
  *   px_render_raster(o, fr, &r, err)          take fr's raster (checked against o) or make R G B A Z
  *   px_render_frame(o, defs, fr, r, err)      draw fr's objects into r, removing the records drawn
+ *   px_render_threads(o)                      the number of bands/threads a frame uses
  *   px_render_state_free(s)                   release what a px_render_state collected
  *
  * Inside, the geometry front end (r_*.c: camera, transforms, tessellation,
- * clipping, lighting) feeds the rasterization driver (d_*.c: triangles,
- * lines, z-buffer) through render_local.h.
+ * clipping, lighting, ordering, shadows) feeds the rasterization driver
+ * (d_*.c: triangles, lines, points, spans, z-buffer) through
+ * render_local.h. A frame is prepared once (objects decoded, bounded,
+ * tessellated, sorted into draw operations), then every thread runs
+ * every operation clipped to its own band of rows, so the result does not
+ * depend on the number of threads.
  *
  * Conventions: world units, right-handed; the raster's Z plane holds the
  * eye-space distance along the view axis; colour is linear and never
@@ -26,9 +31,11 @@
 typedef struct {
 	long drawn;       /* objects rendered (their records consumed) */
 	long culled;      /* of those, objects whose bound lay outside the view */
-	long passed;      /* objects of kinds not rendered yet, passed through */
-	long polygons;    /* polygons sent to the rasterizer (after tessellation) */
+	long passed;      /* objects of kinds not rendered here (sbfast), passed through */
+	long polygons;    /* polygons of the drawn objects after tessellation */
 	long pixels;      /* pixels written (depth test passed) */
+	long shadowed;    /* pixels darkened by shadows */
+	int threads;      /* bands the frame was split into */
 	double seconds;   /* wall time of px_render_frame */
 } px_render_stats;
 
@@ -46,9 +53,17 @@ typedef struct {
 typedef struct {
 	int w, h;                   /* size of a new raster */
 	int size_given;             /* w/h given explicitly: an input raster must match */
+	int half;                   /* -x2: draw at half size, double every pixel */
+	int interlace;              /* -i: draw even rows, copy each into the odd row below */
+	int pencil;                 /* -p: every object as wfbw, no shadows, no corona */
+	int no_shadows;             /* -n */
+	int threads;                /* -j: bands drawn in parallel; 0 = online cores */
 	/* warnings (one-time ones at most once per state); NULL = silent */
 	void (*warn)(void *ctx, const char *msg);
 	void *warn_ctx;
+	/* progress: called from any thread (serialised) as bands finish */
+	void (*progress)(void *ctx, int frame, int rows_done, int rows);
+	void *progress_ctx;
 	px_render_state *state;     /* may be NULL: nothing kept across frames */
 } px_render_opts;
 
@@ -63,11 +78,14 @@ int px_render_take_defs(px_defs *defs, px_frame *fr, px_error *err);
  * 1 ok with *out set, 0 error. */
 int px_render_raster(const px_render_opts *o, px_frame *fr, px_raster **out, px_error *err);
 /* Render the frame: camera (first CAMERA, else defaults), light (first
- * non-beam LIGHT, else the default), then every polygon and geosphere
- * object, whose OBJ records are removed from fr. Other records stay. r
- * must have planes R G B A Z; drawing is depth-tested against its Z.
- * 1 ok, 0 error with err set (the raster may be partly drawn). */
+ * non-beam LIGHT, else the default), then every object of the kinds
+ * rendered here (polygon, spatch, geosphere, geocone, geocylinder, line,
+ * particle, radiant), whose OBJ records are removed from fr. Other
+ * records (sbfast, beam lights, unknown records) stay, in order. r must
+ * have planes R G B A Z; drawing is depth-tested against its Z.
+ * 1 ok, 0 error with err set (the raster is then unchanged or partly drawn). */
 int px_render_frame(const px_render_opts *o, px_defs *defs, px_frame *fr, px_raster *r, px_error *err);
+int px_render_threads(const px_render_opts *o);
 void px_render_state_free(px_render_state *s);
 
 #endif

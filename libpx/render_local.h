@@ -7,20 +7,37 @@
  *   r_camera_setup(cam, o, w, h, frame, &warn, err)  camera basis, projection, frustum
  *   r_camera_outcode(cam, p)          bit k set when eye point p is outside frustum plane k
  *   r_camera_project(cam, p, v)       eye point (z >= near) -> screen vertex
+ *   r_camera_sphere_out(cam, c, r)    1 when the eye sphere (c, r) lies outside the frustum
  *   r_light_setup(l, o, cam)          light in eye space
+ *   r_light_for_object(l, c, out)     the light an object at eye point c sees (simple_ lights)
  *   r_light_eval(l, s, P, N, out)     colour at eye point P with unit normal N
+ *   r_light_ambient(l, s, out)        its ambient-only part, KA amb + LUM (what a shadow leaves)
  *   r_clip_poly(cam, in, n, na, out, tmp)  Sutherland-Hodgman against the 5 planes
  *   r_clip_segment(cam, a, b, t0, t1) parametric clip of a segment
- *   r_draw_geom(rc, g, err)           transform, cull, shade, clip, rasterize polygons
+ *   r_draw_geom(rc, it, g, pass)      transform, cull, shade, clip, rasterize polygons in rc's band
+ *   r_draw_item(rc, f, op)            one draw operation of the frame into rc's band
  *   r_mesh_geom(c, m, cam, M, g, &out)     polygon mesh (cached normals) + bound test
- *   r_sphere_geom(c, ax, cam, M, g, &out)  geosphere tessellated for its screen size + bound test
+ *   r_sphere_tess(ax, cam, M, fine, g)     ellipsoid tessellated for its screen size
+ *   r_cone_tess(rb, rt, len, cam, M, fine, g)  cone/cylinder with caps
+ *   r_spatch_tess(grid, cam, M, fine, g)  Catmull-Rom patches, per-patch sides
+ *   r_segments(rpx, fine, lo, hi)     segments around a circle of rpx pixels
+ *   r_catmull(p0, p1, p2, p3, t, out, d1)  Catmull-Rom point and derivative
+ *   r_shadow_geom(g, plane, light, out)    g projected onto a plane from the light (world)
+ *   r_ray_setup(it, cam) / r_ray_draw(rc, it)  raycast quadrics (exact surface per pixel)
+ *   r_corona_draw(rc, it)             radiant corona, additive
+ *   r_geom_alloc(g, nv, np, ni, sides) / r_geom_free(g)  owned geometry
+ *   r_normal_matrix(E, n)             local -> eye normals (cofactors, sign of det)
+ *   r_front_newell(v, idx, s, n)      front normal of a clockwise polygon, length 2 area
+ *   r_put3(f, v)                      a vector as 3 finite floats
  *   r_cache_get(state)                per-mesh data kept across frames
  *   r_reserve(&p, &cap, n, size)      grow a scratch array
  *
  * Driver (screen space: pixels, (0,0) the top-left corner, pixel centres at
- * half-integers, iz = 1/z):
+ * half-integers, iz = 1/z; only rows y0 <= y < y1 of the band are touched):
  *   d_triangle(d, v0, v1, v2)         fill with the current d->mode; top-left rule
- *   d_line(d, a, b)                   1-pixel line in d->line_rgb, depth tested
+ *   d_line(d, a, b)                   1-pixel line, colour a->a[0..2] .. b->a[0..2]
+ *   d_point(d, x, y, iz, rgb)         one pixel (particles, dots)
+ *   d_pixel(d, i, z, rgb)             one shaded pixel through the depth/transparency rules
  */
 #ifndef PX_RENDER_LOCAL_H
 #define PX_RENDER_LOCAL_H
@@ -34,9 +51,13 @@
 
 #define R_MAXATTR 6
 #define R_CREASE_COS 0.5      /* 60 degree crease angle for vertex normals */
+#define R_CHORD_PX 0.25       /* tessellation chord error bound, pixels */
+#define R_FINE 50.0           /* p... shade types: chord error bound divided by this */
+#define R_SHADOW_REL (1.0 / 256) /* a shadow lands where the surface is within z/256 of its plane */
+#define R_MAX_TESS_POLYS (1u << 22) /* tessellation budget per object */
 
 /* one-time warning bits in px_render_state.warned */
-enum { R_WARN_UP = 1, R_WARN_SHADE = 2, R_WARN_NOMAT = 4 };
+enum { R_WARN_UP = 1, R_WARN_NOMAT = 4 };
 
 typedef struct {
 	px_vec3 eye, right, up, fwd;  /* world; right, up, fwd orthonormal */
@@ -51,10 +72,14 @@ typedef struct {
 
 typedef struct {
 	int point;                    /* point light (else far) */
+	int simple;                   /* simple_far / simple_point */
+	int nospec;                   /* no specular term (simple_ lights) */
 	px_vec3 dir;                  /* far: unit vector towards the light, eye space */
 	px_vec3 pos;                  /* point: position, eye space */
+	px_vec3 wdir, wpos;           /* the same in world space (shadows) */
 	double amb[3], dif[3], fatt[3];
-	int att;                      /* fatt not all zero */
+	int att;                      /* fatt not all zero (point lights) */
+	double katt;                  /* far: constant attenuation factor (1, or simple_point's) */
 } r_light;
 
 /* Clip-space vertex: eye position and linear attributes. */
@@ -70,22 +95,30 @@ typedef struct {
 	double a[R_MAXATTR];
 } d_vert;
 
-enum { D_FLAT, D_COLOR, D_PHONG };
+enum { D_FLAT, D_COLOR, D_PHONG, D_ALEX, D_SHADOW };
 
 typedef struct {
 	int w, h;
+	int y0, y1;                   /* the band: rows y0 <= y < y1 */
+	int interlace;                /* draw even rows only; lines and points snap to even rows */
 	float *r, *g, *b, *al, *z;
-	long pixels;
-	int mode;                     /* D_FLAT: flat[]; D_COLOR: a[0..2] rgb; D_PHONG: a[0..2] normal */
+	float *amb;                   /* 3 per pixel: ambient-only colour of the visible surface */
+	long pixels, shadowed;
+	int mode;                     /* D_FLAT: flat[]; D_COLOR: a[0..2] rgb; D_PHONG: a[0..2] normal;
+	                                 D_ALEX: face normal fn; D_SHADOW: darken to amb where on splane */
+	int ztest, zwrite, transp;    /* depth test, depth write, transparent max rule */
+	int raycast;                  /* exact per-pixel plane depth for triangles */
 	float flat[3];
-	float line_rgb[3];
+	float ambc[3];                /* the ambient-only colour of what is being drawn */
 	double line_bias;             /* lines test z * line_bias < zbuf */
-	const r_light *light;         /* D_PHONG */
-	const px_surface *surf;       /* D_PHONG */
-	double S, cx, cy;             /* D_PHONG: screen -> eye */
+	const r_light *light;         /* D_PHONG, D_ALEX */
+	const px_surface *surf;       /* D_PHONG, D_ALEX */
+	px_vec3 fn;                   /* D_ALEX: eye-space unit face normal */
+	double splane[4];             /* D_SHADOW: eye-space plane, unit normal */
+	double S, cx, cy;             /* screen -> eye */
 } d_ctx;
 
-/* Geometry handed to r_draw_geom: local coordinates, mapped by M. */
+/* Geometry: local coordinates, mapped by M. */
 typedef struct {
 	uint32_t nverts, npolys;
 	const double *verts;          /* 3 * nverts */
@@ -93,44 +126,119 @@ typedef struct {
 	const float *fnorm;           /* 3 * npolys front normals (unit or zero), local */
 	const float *cnorm;           /* 3 * nindices corner normals, or NULL */
 	const float *vnorm;           /* 3 * nverts vertex normals when cnorm is NULL */
+	const uint32_t *side;         /* 1-based material side of each polygon, or NULL: index + 1 */
 	const px_material *mat;       /* NULL: the default surface */
-	int per_side;                 /* material side = polygon index + 1 (else base) */
+	int per_side;                 /* use the material's per-side overrides */
+	int two_sided;                /* open surfaces: back faces drawn, normals flipped */
 	px_mat4 M;                    /* local -> world */
-	int shade;                    /* enum px_shade as rendered (wfbw bw constant gouraud phong) */
+	/* owned storage, NULL when the arrays belong to a mesh and the cache */
+	double *ov;
+	float *ofn, *ovn;
+	uint32_t *oc, *os, *oi, *oside;
 } r_geom;
 
-/* The per-frame rendering context. */
+enum { R_K_GEOM = 1, R_K_RAY, R_K_LINE, R_K_POINT };
+enum { R_P_DRAW = 1, R_P_SHADOW, R_P_CORONA };
+
+/* One object of the frame, prepared for drawing. */
+typedef struct {
+	px_object o;
+	int rec;                      /* its record index in the frame */
+	int kind;                     /* R_K_* */
+	int shade;                    /* base shade type drawn (p... mapped to the plain one) */
+	const px_material *mat;
+	r_light light;                /* as this object sees it */
+	r_geom g;                     /* R_K_GEOM; for R_K_RAY the tessellation its shadow uses */
+	r_geom sg;                    /* shadow copy (world coordinates), npolys 0 = none */
+	double zmin;                  /* nearest eye depth of the bound */
+	int bounded;                  /* the bound lies in front of the near plane */
+	int ghost, overwrite, transparent;
+	double splane[4];             /* shadow plane in eye space, unit normal */
+	/* R_K_RAY: exact quadric in local coordinates */
+	int quadric;                  /* PX_GEOSPHERE, PX_GEOCONE, PX_GEOCYLINDER */
+	double qa[3];                 /* sphere semi-axes; cone: bottom radius, top radius, length */
+	px_mat4 Einv;                 /* eye -> local */
+	double nm[3][3];              /* local normal -> eye normal */
+	int bx0, by0, bx1, by1;       /* screen box, pixels, [x0,x1) x [y0,y1) */
+	/* lines and particles: eye-space points and colours; sp shadowed points */
+	double p[2][3], sp[2][3];
+	int has_sp;
+	float col[2][3];
+	/* radiant corona */
+	int corona;
+	double cen[3], ri, ro;
+	float lum[3];
+} r_item;
+
+typedef struct {
+	int item, pass;
+} r_op;
+
+/* The frame as prepared, shared read-only by the threads. */
 typedef struct {
 	r_camera cam;
 	r_light light;
+	r_item *items;
+	int nitems;
+	r_op *ops;
+	int nops;
+	int w, h, interlace;
+	float *r, *g, *b, *al, *z, *amb;
+} r_frame;
+
+/* The per-thread rendering context. */
+typedef struct {
+	const r_camera *cam;
 	d_ctx d;
-	px_render_stats *st;
+	long polygons;
 	/* scratch, grown as needed, kept for the frame */
 	double *eyev;                 /* 3 per vertex */
+	float *sy;                    /* projected y per vertex (band culling) */
 	unsigned char *outc;          /* per vertex */
-	size_t eyecap, outcap;
+	size_t eyecap, sycap, outcap;
 	r_cvert *cv[3];               /* polygon vertices and clip buffers */
 	size_t cvcap;
 	d_vert *dv;
 	size_t dvcap;
+	int oom;
 } r_ctx;
 
 int r_camera_setup(r_camera *c, const px_object *o, int w, int h, int frame, int *up_fixed, px_error *err);
 unsigned r_camera_outcode(const r_camera *c, const double p[3]);
 void r_camera_project(const r_camera *c, const double p[3], d_vert *v);
+int r_camera_sphere_out(const r_camera *c, px_vec3 ce, double r);
 void r_light_setup(r_light *l, const px_object *o, const r_camera *c);
+void r_light_for_object(const r_light *l, px_vec3 c, r_light *out);
 int r_clip_poly(const r_camera *c, unsigned codes, const r_cvert *in, int n, int na, r_cvert *out, r_cvert *tmp);
 int r_clip_segment(const r_camera *c, const double a[3], const double b[3], double *t0, double *t1);
-int r_draw_geom(r_ctx *rc, const r_geom *g, px_error *err);
+int r_draw_geom(r_ctx *rc, const r_item *it, const r_geom *g, int pass);
+int r_draw_item(r_ctx *rc, const r_frame *f, const r_op *op);
 int r_reserve(void **p, size_t *cap, size_t n, size_t size);
 struct px_render_cache *r_cache_get(px_render_state *st);
 int r_mesh_geom(struct px_render_cache *c, const px_mesh *m, const r_camera *cam, const px_mat4 *M,
                 r_geom *g, int *outside);
-int r_sphere_geom(struct px_render_cache *c, const double ax[3], const r_camera *cam, const px_mat4 *M,
-                  r_geom *g, int *outside);
+int r_segments(double rpx, int fine, int lo, int hi);
+int r_sphere_tess(const double ax[3], const r_camera *cam, const px_mat4 *M, int fine, r_geom *g);
+int r_cone_tess(double rb, double rt, double len, const r_camera *cam, const px_mat4 *M, int fine, r_geom *g);
+int r_spatch_tess(const px_grid *gr, const r_camera *cam, const px_mat4 *M, int fine, r_geom *g);
+void r_catmull(const double *p0, const double *p1, const double *p2, const double *p3, double t,
+               double out[3], double d1[3]);
+int r_shadow_geom(const r_geom *g, const double plane[4], const r_light *l, r_geom *out);
+int r_shadow_point(const double p[3], const double plane[4], const r_light *l, double out[3]);
+int r_ray_setup(r_item *it, const r_camera *cam, const px_mat4 *M);
+void r_ray_draw(r_ctx *rc, const r_item *it);
+void r_corona_setup(r_item *it, const r_camera *cam);
+void r_corona_draw(r_ctx *rc, const r_item *it);
+int r_geom_alloc(r_geom *g, size_t nv, size_t np, size_t ni, int sides);
+void r_geom_free(r_geom *g);
+void r_normal_matrix(const px_mat4 *E, double n[3][3]);
+void r_put3(float *f, px_vec3 v);
+px_vec3 r_front_newell(const double *verts, const uint32_t *idx, uint32_t s, uint32_t n);
 
 void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2);
 void d_line(d_ctx *d, const d_vert *a, const d_vert *b);
+void d_point(d_ctx *d, double x, double y, double iz, const float rgb[3]);
+void d_pixel(d_ctx *d, size_t i, float z, const float rgb[3]);
 
 /* A double as a finite float (NaN -> 0, beyond the range -> +-FLT_MAX). */
 static inline float r_tofloat(double v)
@@ -148,8 +256,9 @@ static inline float r_tofloat(double v)
  * r_light_eval - the guide's lighting model at one surface point.
  * In: eye-space point P, unit normal N (zero allowed: ambient only), the
  * material surface. Out: out[3] = KA amb + ATT dif (KD max(0,N.L) +
- * KS max(0,R.V)^SPECN) + LUM, specular only where N.L > 0, 0^0 = 1, never
- * clamped, finite when the inputs are finite.
+ * KS max(0,R.V)^SPECN) + LUM, specular only where N.L > 0 (and not for
+ * simple_ lights), 0^0 = 1, never clamped, finite when the inputs are
+ * finite. A far light has ATT = l->katt (1, or what simple_point fixed).
  */
 static inline void r_light_eval(const r_light *l, const px_surface *s, px_vec3 P, px_vec3 N, double out[3])
 {
@@ -166,12 +275,15 @@ static inline void r_light_eval(const r_light *l, const px_surface *s, px_vec3 P
 		}
 	} else {
 		L = l->dir;
+		att = l->katt;
 	}
 	double nl = px_v3_dot(N, L);
 	double kdl = 0, ksl = 0;
 	if (nl > 0) {
 		kdl = nl;
-		if (s->specn == 0) {
+		if (l->nospec) {
+			ksl = 0;
+		} else if (s->specn == 0) {
 			ksl = 1;
 		} else {
 			px_vec3 R = px_v3_sub(px_v3_scale(N, 2 * nl), L);
@@ -184,6 +296,13 @@ static inline void r_light_eval(const r_light *l, const px_surface *s, px_vec3 P
 	}
 	for (int k = 0; k < 3; k++)
 		out[k] = s->ka[k] * l->amb[k] + att * l->dif[k] * (s->kd[k] * kdl + s->ks[k] * ksl) + s->lum[k];
+}
+
+/* The part of r_light_eval that does not depend on the light's direction. */
+static inline void r_light_ambient(const r_light *l, const px_surface *s, float out[3])
+{
+	for (int k = 0; k < 3; k++)
+		out[k] = r_tofloat(s->ka[k] * l->amb[k] + s->lum[k]);
 }
 
 #endif

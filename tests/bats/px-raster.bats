@@ -1,5 +1,5 @@
 # tests: px-raster
-# requires: px-parse px-dump px-compare python3
+# requires: px-parse px-dump px-compare px-encode python3 pngtopnm
 load helper
 
 # records.py: an independent reader of the stream's record layout (see
@@ -49,12 +49,13 @@ scene() { # a box, a sphere, a cone, camera and light, 2 frames
 	cat >"$T/s.list" <<'EOF'
 list
 frame_count 2
-object_count 9
+object_count 10
 camera { frame 1 location 0 0 10 coa 0 0 0 }
 light { frame 1 type point location 4 5 10 fatt 0 0.05 0.5 }
 polygon { frame 1 file box.spg shade constant box.ilm }
 geosphere { frame 1 shade phong box.ilm radius 0.5 translate 3 0 0 }
 geocone { frame 1 shade constant box.ilm translate -3 0 0 }
+sbfast { frame 1 shade palex box.ilm }
 camera { frame 2 location 0 0 10 coa 0 0 0 }
 polygon { frame 2 file box.spg shade wfbw }
 light { frame 2 type far direction 0 0 -1 }
@@ -95,12 +96,13 @@ EOF
 	write_tools
 	python3 records.py inject s.pxs in.pxs
 	px-raster -x 40 -y 30 in.pxs >out.pxs
-	# expected: the input's records without polygon (8) and geosphere (3) objects
-	python3 records.py list in.pxs | awk '!($1 == "OBJ" && ($2 == 8 || $2 == 3)) && $1 != "FEND" && $1 != "END"' >want
+	# expected: the input's records without polygon (8), geosphere (3) and geocone (4) objects
+	python3 records.py list in.pxs | awk '!($1 == "OBJ" && ($2 == 8 || $2 == 3 || $2 == 4)) && $1 != "FEND" && $1 != "END"' >want
 	python3 records.py list out.pxs | awk '$1 != "RAST" && $1 != "PLNE" && $1 != "FEND" && $1 != "END"' >got
 	diff want got
 	grep -q '^XTRA' got
-	grep -q '^OBJ 4 ' got   # the geocone waits for a later stage
+	grep -q '^OBJ 10 ' got   # sbfast waits for px-sbfast
+	! grep -q '^OBJ 4 ' got
 	[ "$(grep -c '^OBJ 1 ' got)" -eq 2 ]   # cameras
 	# and the raster comes last in each frame
 	python3 records.py list out.pxs | awk '{print $1}' | tr '\n' ' ' | grep -q 'RAST PLNE PLNE PLNE PLNE PLNE FEND'
@@ -135,7 +137,7 @@ EOF
 	scene
 	run --separate-stderr px-raster -v -x 32 -y 24 s.pxs
 	[ "$status" -eq 0 ]
-	[[ "$stderr" == *"frame 1: 2 objects drawn, 0 culled, 1 passed on;"*"pixels written"* ]]
+	[[ "$stderr" == *"frame 1: 3 objects drawn, 0 culled, 1 passed on;"*"pixels written"* ]]
 	[[ "$stderr" == *"frame 2: 2 objects drawn"* ]]
 }
 
@@ -193,4 +195,211 @@ EOF
 	head -c 400 s.pxs >cut.pxs
 	run --separate-stderr px-raster cut.pxs
 	fails_with 1 "cut.pxs"
+}
+
+# ---- every primitive, options, extremes ----
+
+# pixels.py PNG X Y ...: the 8-bit RGB of pixels, one "r g b" line each (via pngtopnm)
+pixel() {
+	pngtopnm "$1" | python3 -c '
+import sys
+d = sys.stdin.buffer.read()
+p = d.split(maxsplit=4)
+w = int(p[1]); px = p[4]
+a = sys.argv[1:]
+for i in range(0, len(a), 2):
+    k = 3 * (int(a[i + 1]) * w + int(a[i]))
+    print(px[k], px[k + 1], px[k + 2])
+' "${@:2}"
+}
+
+# no_header STREAM: the stream without its text header (which records the command line)
+no_header() {
+	python3 -c 'import sys; d = open(sys.argv[1], "rb").read(); sys.stdout.buffer.write(d[d.index(b"\n\n"):])' "$1"
+}
+
+@test "px-raster renders the gallery like its golden image" {
+	# tests/golden/gallery.png was looked at and checked: every primitive of
+	# examples/gallery.list is where the camera puts it, e.g. the cone's apex
+	# (-1.5 1 0) projects to x 266.0, y 205.4 (camera 0 4 14 -> 0 0 0, fov 50);
+	# the checks below recompute such facts from the geometry
+	px-parse "$EX/gallery.list" | px-raster -x 640 -y 480 -q | px-encode -png out
+	run px-compare -t 0.004 -m 0.05 out.00000.png "$ROOT/tests/golden/gallery.png"
+	echo "$output"
+	[ "$status" -eq 0 ]
+	# the radiant (irradiant, LUM 1 0.8 0.3, at 0 5 -6) projects to 320, 64.7: its colour is LUM
+	[ "$(pixel out.00000.png 320 64)" = "255 204 77" ]
+	# the corona: LUM (2.5 - b) / 1.5 where b is the ray's distance from the centre
+	want=$(python3 -c '
+import math
+L = (0, 4, 14); C = (0, 5, -6)
+f = [0, -4, -14]; n = math.sqrt(sum(v * v for v in f)); f = [v / n for v in f]
+r = [1, 0, 0]; u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]]
+S = 240 / math.tan(math.radians(25))
+x, y = 320, 120
+a, b = (x + 0.5 - 320) / S, (240 - y - 0.5) / S
+d = [f[k] + a * r[k] + b * u[k] for k in range(3)]
+v = [C[k] - L[k] for k in range(3)]
+cx = [v[1] * d[2] - v[2] * d[1], v[2] * d[0] - v[0] * d[2], v[0] * d[1] - v[1] * d[0]]
+bb = math.sqrt(sum(c * c for c in cx) / sum(c * c for c in d))
+fr = (2.5 - bb) / 1.5
+print(round(255 * fr), round(204 * fr), round(255 * 0.3 * fr))
+')
+	got=$(pixel out.00000.png 320 120)
+	python3 -c 'import sys; a = list(map(int, sys.argv[1].split())); b = list(map(int, sys.argv[2].split())); sys.exit(max(abs(x - y) for x, y in zip(a, b)) > 1)' "$want" "$got"
+	# the cone apex: the pixel below it is covered, the one above not
+	[ "$(pixel out.00000.png 266 207)" != "0 0 0" ]
+	[ "$(pixel out.00000.png 266 203)" = "0 0 0" ]
+}
+
+@test "px-raster -j: the same bytes for any number of threads" {
+	px-parse "$EX/gallery.list" >g.pxs
+	px-raster -q -j 1 -x 320 -y 240 g.pxs >j1.pxs
+	px-raster -q -j 3 -x 320 -y 240 g.pxs >j3.pxs
+	px-raster -q -j 2 -x 320 -y 240 -i -n g.pxs >j2i.pxs
+	px-raster -q -j 1 -x 320 -y 240 -i -n g.pxs >j1i.pxs
+	no_header j1.pxs >a
+	no_header j3.pxs >b
+	cmp a b
+	no_header j1i.pxs >a
+	no_header j2i.pxs >b
+	cmp a b
+	# the header says how it was made
+	head -c 600 j3.pxs | grep -a -q '^px-raster -q -j 3 -x 320 -y 240 g.pxs$'
+	run --separate-stderr px-raster -v -j 3 -x 320 -y 240 g.pxs
+	[[ "$stderr" == *"3 threads"* ]]
+}
+
+@test "px-raster -x2 and -i keep the size and duplicate pixels" {
+	px-parse "$EX/gallery.list" >g.pxs
+	px-raster -q -x2 -x 64 -y 48 g.pxs | px-encode -ppm - >h.ppm
+	px-raster -q -i -x 64 -y 48 g.pxs | px-encode -ppm - >i.ppm
+	px-raster -q -x 32 -y 24 g.pxs | px-encode -ppm - >small.ppm
+	python3 - <<'PY'
+def ppm(name):
+    d = open(name, "rb").read()
+    p = d.split(maxsplit=4)
+    return int(p[1]), int(p[2]), p[4]
+w, h, px = ppm("h.ppm")
+assert (w, h) == (64, 48), (w, h)
+sw, sh, spx = ppm("small.ppm")
+for y in range(h):
+    for x in range(w):
+        a = px[3 * (y * w + x):3 * (y * w + x) + 3]
+        assert a == spx[3 * ((y // 2) * sw + x // 2):3 * ((y // 2) * sw + x // 2) + 3], (x, y)
+w, h, px = ppm("i.ppm")
+assert (w, h) == (64, 48)
+row = 3 * w
+for y in range(1, h, 2):
+    assert px[y * row:(y + 1) * row] == px[(y - 1) * row:y * row], y
+PY
+}
+
+@test "px-raster -p draws white wireframes and -n drops shadows" {
+	px-parse "$EX/gallery.list" >g.pxs
+	px-raster -q -p -x 160 -y 120 g.pxs | px-encode -ppm - >p.ppm
+	python3 -c '
+d = open("p.ppm", "rb").read(); p = d.split(maxsplit=4); px = p[4]
+vals = set(px)
+assert vals <= {0, 255}, sorted(vals)[:10]
+assert px.count(255) > 300
+'
+	run --separate-stderr px-raster -v -x 160 -y 120 g.pxs
+	[[ "$stderr" =~ [1-9][0-9]*\ shadowed ]]
+	run --separate-stderr px-raster -v -n -x 160 -y 120 g.pxs
+	[[ "$stderr" == *" 0 shadowed"* ]]
+}
+
+@test "px-raster: option errors" {
+	run --separate-stderr px-raster -j 0
+	fails_with 1 "-j '0': expected a whole number from 1 to 256"
+	run --separate-stderr px-raster -j
+	fails_with 1 "-j needs a number of threads"
+	run --separate-stderr px-raster -x3
+	fails_with 1 "unknown option '-x3'"
+}
+
+@test "px-raster: a shade type the guide does not allow is refused by px-parse" {
+	cat >bad.list <<'EOF2'
+list
+frame_count 1
+object_count 1
+geosphere { shade pgouraud box.ilm }
+EOF2
+	cp "$EX/box.ilm" .
+	run --separate-stderr px-parse bad.list
+	[ "$status" -eq 1 ]
+	[ -z "$output" ]
+	[[ "$stderr" == *pgouraud* ]]
+}
+
+# extreme SCALE UPX UPY UPZ: a small scene scaled by SCALE; prints px-dump -s
+extreme_scene() {
+	local s=$1
+	cp "$EX/box.spg" "$EX/box.ilm" .
+	cat >big.ilm <<'EOF2'
+KA 0.3 0.3 0.3
+KD 0.6 0.6 0.6
+KS 0.5 0.5 0.5
+SPECN 1e15
+LUM 0 0 0
+no_of_sides 0
+EOF2
+	awk -v s="$s" -v up="$2" 'BEGIN { print "list\nframe_count 1\nobject_count 8";
+	  printf "camera { location 0 %g %g coa 0 0 0 up %s }\n", 3 * s, (up == "0 1 0" ? 0.0001 * s : 10 * s), up;
+	  printf "light { type point location 0 0 %g }\n", 1 * s;
+	  printf "geosphere { shade phong big.ilm scale %g shadow 0 1 0 %g }\n", s, s;
+	  printf "geocone { shade gouraud box.ilm scale %g translate 2 0 0 top_radius 0 shadow 0 1 0 %g raycast }\n", s, s;
+	  printf "geocylinder { shade alex box.ilm scale %g translate -2 0 0 }\n", s;
+	  printf "polygon { file box.spg shade phong big.ilm scale %g translate 0 -2 0 raycast }\n", s;
+	  printf "line { point %g 0 0 %g 0 0 shade gouraud 1 0 0 0 1 0 }\n", -5 * s, 5 * s;
+	  printf "particle { location 0 %g 0 shade gouraud 1 1 1 }\n", 1.5 * s }' >x.list
+	px-parse x.list | px-raster -q -x 80 -y 60 | px-dump -s
+}
+
+@test "px-raster: extremes give finite pixels" {
+	for s in 1e-6 1 1e6; do
+		run extreme_scene "$s" "0 0 1"
+		[ "$status" -eq 0 ]
+		! grep -q 'nan [1-9]\|inf [1-9]' <<<"$output"
+		grep -q 'PLNE A min 0 max 1' <<<"$output"
+	done
+	# up parallel to the view direction (the camera looks straight down)
+	run extreme_scene 1 "0 1 0"
+	[ "$status" -eq 0 ]
+	! grep -q 'nan [1-9]\|inf [1-9]' <<<"$output"
+	grep -q 'PLNE A min 0 max 1' <<<"$output"
+}
+
+@test "px-raster: primitives crossing the near plane and behind the camera, degenerate polygons" {
+	cat >d.spg <<'EOF2'
+6 4 0
+0 0 -5  1 0 -5  2 0 -5
+-1 -1 5  1 1 -5  0 3 2
+3 1 2 3
+3 1 1 2
+3 4 5 6
+3 3 3 3
+EOF2
+	cp "$EX/box.ilm" .
+	cat >n.list <<'EOF2'
+list
+frame_count 1
+object_count 6
+camera { location 0 0 0 coa 0 0 -1 near 0.1 }
+light { type point location 0 0 -5 }
+polygon { file d.spg shade phong box.ilm }
+geosphere { shade phong box.ilm radius 3 }
+geocylinder { shade gouraud box.ilm radius 1 length 20 rotate_x 90 raycast }
+spatch { file cboard.sp shade pphong cboard.ilm translate 0 0 -30 }
+EOF2
+	cp "$EX/cboard.sp" "$EX/cboard.ilm" .
+	run px-parse n.list
+	[ "$status" -eq 0 ] || { echo "$output"; false; }
+	px-parse n.list | px-raster -q -x 80 -y 60 | px-dump -s >dump
+	cat dump
+	! grep -q 'nan [1-9]\|inf [1-9]' dump
+	# the camera sits inside the raycast cylinder: its inner wall fills the frame
+	grep -q 'PLNE A min 1 max 1' dump
+	grep -q 'PLNE Z min 1.4[0-9]* max 10 ' dump   # the wall at radius 1 over the 45-degree frustum's corner, the far cap at 10
 }

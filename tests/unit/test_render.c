@@ -504,9 +504,9 @@ TEST(render_pass_through_order)
 	cam.fov = 60;
 	sc_obj(&s, &cam);
 	polygon_obj(&s, 2, 0, PX_SHADE_WFBW);
-	px_object cone;
-	px_object_init(&cone, PX_GEOCONE);
-	sc_obj(&s, &cone);
+	px_object terrain;
+	px_object_init(&terrain, PX_SBFAST); /* px-sbfast's: passed on */
+	sc_obj(&s, &terrain);
 	px_object l;
 	px_object_init(&l, PX_LIGHT);
 	l.light_type = PX_LIGHT_BEAM_FAR;
@@ -614,6 +614,10 @@ TEST(render_top_left_rule)
 	d.w = W;
 	d.h = H;
 	d.r = pl[0], d.g = pl[1], d.b = pl[2], d.al = pl[3], d.z = pl[4];
+	float *amb = calloc(3 * W * H, sizeof(float));
+	d.amb = amb;
+	d.y1 = H;
+	d.ztest = d.zwrite = 1;
 	d.mode = D_FLAT;
 	d_vert v[6];
 	memset(v, 0, sizeof v);
@@ -658,6 +662,7 @@ TEST(render_top_left_rule)
 	CHECK(stray <= 4); /* only pixel centres exactly on the outline may differ */
 	for (int i = 0; i < 5; i++)
 		free(pl[i]);
+	free(amb);
 }
 
 TEST(render_speed_200k)
