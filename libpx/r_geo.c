@@ -616,7 +616,10 @@ static int ray_hit(const r_item *it, const double o[3], const double d[3], doubl
 	double C = o[0] * o[0] + o[2] * o[2] - (m + k * o[1]) * (m + k * o[1]);
 	double ts[2];
 	int nt = 0;
-	if (fabs(A) > 1e-12 * (fabs(B) + fabs(C))) {
+	/* the ray is parallel to the cone's side when A vanishes relative to
+	 * |d|^2: a test in d's own units, so it holds at every scene scale */
+	double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+	if (fabs(A) > 1e-12 * dd * (1 + k * k)) {
 		double disc = B * B - 4 * A * C;
 		if (disc >= 0) {
 			double sq = sqrt(disc);
