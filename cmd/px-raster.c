@@ -8,8 +8,10 @@
 #include "render.h"
 
 static const char usage[] =
-	"px-raster [-x WIDTH] [-y HEIGHT] [-x2] [-i] [-p] [-n] [-j N] [-q] [-v] [FILE]\n"
+	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-j N] [-q] [-v] [FILE]\n"
 	"  -x W, -y H  image size (default 640x480; an input raster must match when given)\n"
+	"  -s N        supersample: draw N x N samples per pixel (1 to 16); px-aa, px-encode\n"
+	"              and px-compare reduce them to pixels\n"
 	"  -x2         draw at half width and height, then double every pixel\n"
 	"  -i          interlace: draw the even rows, copy each into the odd row below\n"
 	"  -p          pencil test: every object as a white wireframe (wfbw)\n"
@@ -20,7 +22,7 @@ static const char usage[] =
 	"  FILE        scene stream to render (default or -: standard input)";
 
 struct cmdline {
-	long w, h, threads;
+	long w, h, threads, samples;
 	int size_given, quiet, verbose, half, interlace, pencil, no_shadows;
 	const char *input;
 };
@@ -40,6 +42,11 @@ static void parse(int argc, char **argv, struct cmdline *c)
 			if (!px_parse_int(argv[++i], 1, 32768, v))
 				px_die(PX_EXIT_INPUT, "%s '%s': expected a whole number from 1 to 32768", a, argv[i]);
 			c->size_given = 1;
+		} else if (!strcmp(a, "-s")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "-s needs a number of samples (try -h)");
+			if (!px_parse_int(argv[++i], 1, 16, &c->samples))
+				px_die(PX_EXIT_INPUT, "-s '%s': expected a whole number from 1 to 16", argv[i]);
 		} else if (!strcmp(a, "-x2")) {
 			c->half = 1;
 		} else if (!strcmp(a, "-i")) {
@@ -65,8 +72,10 @@ static void parse(int argc, char **argv, struct cmdline *c)
 			c->input = a;
 		}
 	}
-	if (c->w * c->h > (1L << 27))
-		px_die(PX_EXIT_INPUT, "image size %ldx%ld is too large (at most %ld pixels)", c->w, c->h, 1L << 27);
+	long ss = c->samples > 1 ? c->samples : 1;
+	if (c->w * ss > 32768 || c->h * ss > 32768 || c->w * c->h * ss * ss > (1L << 27))
+		px_die(PX_EXIT_INPUT, "image size %ldx%ld with %ldx%ld samples is too large (at most %ld samples in all, 32768 a side)",
+		       c->w, c->h, ss, ss, 1L << 27);
 }
 
 static void say(void *ctx, const char *msg)
@@ -122,6 +131,7 @@ int main(int argc, char **argv)
 	o.w = (int)c.w;
 	o.h = (int)c.h;
 	o.size_given = c.size_given;
+	o.samples = (int)c.samples;
 	o.half = c.half;
 	o.interlace = c.interlace;
 	o.pencil = c.pencil;

@@ -67,16 +67,24 @@ int px_render_raster(const px_render_opts *o, px_frame *fr, px_raster **out, px_
 	int k = px_raster_take(fr, &r, err);
 	if (k < 0)
 		return 0;
+	int ss = o->samples > 1 ? o->samples : 1;
 	if (k == 0) {
-		r = px_raster_new(o->w, o->h, "R G B A Z", err);
+		r = px_raster_new(o->w * ss, o->h * ss, "R G B A Z", err);
 		if (!r)
 			return 0;
+		r->samples = ss;
 		*out = r;
 		return 1;
 	}
-	if (o->size_given && (r->w != o->w || r->h != o->h)) {
+	if (o->size_given && (r->w != o->w * r->samples || r->h != o->h * r->samples)) {
 		px_seterr(err, PX_EXIT_INPUT, "frame %d: the input raster is %dx%d, but -x %d -y %d was asked for",
-		          fr->frame, r->w, r->h, o->w, o->h);
+		          fr->frame, r->w / r->samples, r->h / r->samples, o->w, o->h);
+		px_raster_free(r);
+		return 0;
+	}
+	if (o->samples > 1 && r->samples != ss) {
+		px_seterr(err, PX_EXIT_INPUT, "frame %d: the input raster has %d samples per pixel, but -s %d was asked for",
+		          fr->frame, r->samples, ss);
 		px_raster_free(r);
 		return 0;
 	}

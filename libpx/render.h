@@ -53,6 +53,7 @@ typedef struct {
 typedef struct {
 	int w, h;                   /* size of a new raster */
 	int size_given;             /* w/h given explicitly: an input raster must match */
+	int samples;                /* -s N: draw N x N samples per pixel (RAST samples = N); 0 or 1 none */
 	int half;                   /* -x2: draw at half size, double every pixel */
 	int interlace;              /* -i: draw even rows, copy each into the odd row below */
 	int pencil;                 /* -p: every object as wfbw, no shadows, no corona */
@@ -73,8 +74,10 @@ void px_render_opts_init(px_render_opts *o);
  * definition). */
 int px_render_take_defs(px_defs *defs, px_frame *fr, px_error *err);
 /* Take the raster fr carries, removing its records, or make a new one of
- * o->w x o->h with planes R G B A Z. A taken raster gets the planes R G B
- * A Z it lacks; with o->size_given its size must equal o->w x o->h.
+ * o->w x o->h pixels (times o->samples in each direction, the RAST samples
+ * field set) with planes R G B A Z. A taken raster gets the planes R G B
+ * A Z it lacks; with o->size_given its size must equal o->w x o->h, and
+ * its samples o->samples.
  * 1 ok with *out set, 0 error. */
 int px_render_raster(const px_render_opts *o, px_frame *fr, px_raster **out, px_error *err);
 /* Render the frame: camera (first CAMERA, else defaults), light (first

@@ -403,3 +403,40 @@ EOF2
 	grep -q 'PLNE A min 1 max 1' dump
 	grep -q 'PLNE Z min 1.4[0-9]* max 10 ' dump   # the wall at radius 1 over the 45-degree frustum's corner, the far cap at 10
 }
+
+@test "px-raster -s: N x N samples per pixel, reduced to the analytic coverage" {
+	# a white self-luminous polygon covering x < X0 on the plane z = -1,
+	# where X0 maps to pixel x = 3.5 of an 8x8 image: with S = 4 / tan(22.5 deg)
+	# pixels per unit, X0 = -0.5 / S. Column 3 is half covered, so after the
+	# box reduction of 4x4 samples its coverage (and premultiplied white) is 0.5.
+	printf 'KA 0 0 0\nKD 0 0 0\nKS 0 0 0\nSPECN 1\nLUM 1 1 1\nno_of_sides 0\n' > lum.ilm
+	awk 'BEGIN { x0 = -0.5 / (4 / (sin(3.14159265358979 / 8) / cos(3.14159265358979 / 8)));
+	  printf "4 1 4\n-10 -10 -1\n-10 10 -1\n%.17g 10 -1\n%.17g -10 -1\n4 1 2 3 4\n", x0, x0 }' > half.spg
+	printf 'list\nframe_count 1\nobject_count 1\npolygon { file half.spg shade constant lum.ilm }\n' > half.list
+	px-parse half.list | px-raster -q -x 8 -y 8 -s 4 > s.pxs
+	px-dump -s s.pxs | grep -q 'RAST 32x32 samples 4'
+	px-aa < s.pxs > r.pxs
+	px-dump -s r.pxs | grep -q 'RAST 8x8 samples 1'
+	# every row: columns 0-2 covered, 3 half, 4-7 empty (alpha 0.5 -> 128)
+	px-encode -pam - -alpha < r.pxs | pamchannel -tupletype GRAYSCALE 3 | pnmtoplainpnm | tail -n +4 | tr -s ' \n' '\n\n' | sed '/^$/d' > a.txt
+	[ "$(sort -n a.txt | uniq -c | awk '{ printf "%s:%s ", $2, $1 }')" = "0:32 128:8 255:24 " ]
+	[ "$(sed -n 4p a.txt)" = 128 ] && [ "$(sed -n 3p a.txt)" = 255 ] && [ "$(sed -n 5p a.txt)" = 0 ]
+	# px-encode reduces a supersampled raster by itself, to the same pixels
+	px-encode -pam - -alpha < s.pxs | pamchannel -tupletype GRAYSCALE 3 | pnmtoplainpnm | tail -n +4 | tr -s ' \n' '\n\n' | sed '/^$/d' > b.txt
+	cmp a.txt b.txt
+	# without supersampling the edge column is all or nothing
+	px-parse half.list | px-raster -q -x 8 -y 8 | px-encode -pam - -alpha | pamchannel -tupletype GRAYSCALE 3 | pnmtoplainpnm |
+		tail -n +4 | tr -s ' \n' '\n\n' | sed '/^$/d' | grep -qvx 128
+}
+
+@test "px-raster -s: bad values and an input raster with other samples" {
+	run --separate-stderr px-raster -s 0
+	fails_with 1 "-s '0': expected a whole number from 1 to 16"
+	run --separate-stderr px-raster -s 17
+	fails_with 1 "-s '17': expected a whole number from 1 to 16"
+	run --separate-stderr px-raster -x 32768 -s 2
+	fails_with 1 "too large"
+	px-parse -f 1 "$EX/box.list" | px-raster -q -x 8 -y 6 -s 2 > two.pxs
+	run --separate-stderr px-raster -q -s 3 two.pxs
+	fails_with 1 "frame 1: the input raster has 2 samples per pixel, but -s 3 was asked for"
+}
