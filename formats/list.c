@@ -159,7 +159,7 @@ static void suggest(const char *word, const char *const *words, int n, char *out
 
 typedef struct {
 	px_list *s;
-	px_lex lx;
+	px_lex *lx;
 	const char *name, *dir;
 	px_error *err;
 } P;
@@ -185,7 +185,7 @@ static int load(P *p, int kind, int refkind, const px_tok *t, int *out)
 	if (refkind == PX_REF_SHADER)
 		snprintf(path, sizeof path, "%s", t->text);
 	else if (!px_path_join(p->dir, t->text, path, sizeof path))
-		return px_lex_error(p->err, &p->lx, t, "path of '%s' is longer than %d bytes", t->text, PX_MAX_PATH);
+		return px_lex_error(p->err, p->lx, t, "path of '%s' is longer than %d bytes", t->text, PX_MAX_PATH);
 	for (int i = 0; i < s->ndef; i++)
 		if (s->def[i].kind == kind && s->def[i].refkind == refkind && !strcmp(s->def[i].path, path)) {
 			*out = i;
@@ -216,13 +216,13 @@ static int load(P *p, int kind, int refkind, const px_tok *t, int *out)
 	int ok = 1;
 	if (refkind == PX_REF_IMAGE) {
 		if (!px_check_image(path, &e))
-			ok = px_lex_error(p->err, &p->lx, t, "cannot open '%s' (%s): %s", t->text, path, e.msg);
+			ok = px_lex_error(p->err, p->lx, t, "cannot open '%s' (%s): %s", t->text, path, e.msg);
 	} else if (refkind != PX_REF_SHADER) {
 		char *buf;
 		size_t n;
 		char dir[PX_MAX_PATH + 1];
 		if (!px_read_file(path, 1, &buf, &n, &e)) {
-			px_lex_error(p->err, &p->lx, t, "cannot open '%s' (%s): %s", t->text, path, e.msg);
+			px_lex_error(p->err, p->lx, t, "cannot open '%s' (%s): %s", t->text, path, e.msg);
 			p->err->status = e.status;
 			def_free(&d);
 			return 0;
@@ -250,7 +250,7 @@ static int load(P *p, int kind, int refkind, const px_tok *t, int *out)
 /* n numbers into v; the token of the first is left in *at. */
 static int nums(P *p, const char *what, int n, double *v, px_tok *at)
 {
-	return px_lex_peek(&p->lx, at, p->err) && px_lex_numbers(&p->lx, what, n, v, p->err);
+	return px_lex_peek(p->lx, at, p->err) && px_lex_numbers(p->lx, what, n, v, p->err);
 }
 
 static int positive(P *p, const char *what, double *v)
@@ -259,7 +259,7 @@ static int positive(P *p, const char *what, double *v)
 	if (!nums(p, what, 1, v, &at))
 		return 0;
 	if (!(*v > 0))
-		return px_lex_error(p->err, &p->lx, &at, "%s must be > 0, found %s", what, at.text);
+		return px_lex_error(p->err, p->lx, &at, "%s must be > 0, found %s", what, at.text);
 	return 1;
 }
 
@@ -270,7 +270,7 @@ static int nonneg(P *p, const char *what, int n, double *v)
 		if (!nums(p, what, 1, v + i, &at))
 			return 0;
 		if (v[i] < 0)
-			return px_lex_error(p->err, &p->lx, &at, "%s values must be >= 0, found %s", what, at.text);
+			return px_lex_error(p->err, p->lx, &at, "%s values must be >= 0, found %s", what, at.text);
 	}
 	return 1;
 }
@@ -281,7 +281,7 @@ static int nonzero3(P *p, const char *what, double *v)
 	if (!nums(p, what, 3, v, &at))
 		return 0;
 	if (v[0] == 0 && v[1] == 0 && v[2] == 0)
-		return px_lex_error(p->err, &p->lx, &at, "%s must not be 0 0 0", what);
+		return px_lex_error(p->err, p->lx, &at, "%s must not be 0 0 0", what);
 	return 1;
 }
 
@@ -298,20 +298,12 @@ static int is_beam(int type)
 	       type == PX_LIGHT_SIMPLE_BEAM_FAR || type == PX_LIGHT_SIMPLE_BEAM_POINT;
 }
 
-/* What an object remembers while its attributes are read. */
-typedef struct {
-	px_list_obj *lo;
-	px_tok name;
-	int have_outer, have_tex2d;
-	px_srcpos outer_at, tex2d_at;
-} objstate;
-
-static int shade_attr(P *p, objstate *st, const px_tok *key)
+static int shade_attr(P *p, px_list_prim *st, const px_tok *key)
 {
 	px_object *o = &st->lo->o;
 	px_tok t;
 	char d[80], sug[64];
-	if (!px_lex_next(&p->lx, &t, p->err))
+	if (!px_lex_next(p->lx, &t, p->err))
 		return 0;
 	int sh = t.kind == PX_TOK_WORD ? px_shade_lookup(t.text) : 0;
 	if (!sh) {
@@ -324,10 +316,10 @@ static int shade_attr(P *p, objstate *st, const px_tok *key)
 			suggest(t.text, names, k, sug, sizeof sug);
 		else
 			sug[0] = 0;
-		return px_lex_error(p->err, &p->lx, &t, "unknown shade type %s%s", px_tok_desc(&t, d, sizeof d), sug);
+		return px_lex_error(p->err, p->lx, &t, "unknown shade type %s%s", px_tok_desc(&t, d, sizeof d), sug);
 	}
 	if (!px_shade_allowed(o->prim, sh))
-		return px_lex_error(p->err, &p->lx, &t, "shade %s is not available for %s", px_shade_name(sh),
+		return px_lex_error(p->err, p->lx, &t, "shade %s is not available for %s", px_shade_name(sh),
 		                    px_prim_name(o->prim));
 	o->shade = sh;
 	st->lo->use[PX_USE_MATERIAL] = -1;
@@ -342,24 +334,24 @@ static int shade_attr(P *p, objstate *st, const px_tok *key)
 	char what[64];
 	snprintf(what, sizeof what, "shade %s", px_shade_name(sh));
 	(void)key;
-	return px_lex_name(&p->lx, what, &t, p->err) &&
+	return px_lex_name(p->lx, what, &t, p->err) &&
 	       load(p, PX_DEF_MATERIAL, 0, &t, &st->lo->use[PX_USE_MATERIAL]);
 }
 
-static int tex2d_attr(P *p, objstate *st, const px_tok *key)
+static int tex2d_attr(P *p, px_list_prim *st, const px_tok *key)
 {
 	px_object *o = &st->lo->o;
 	px_tok t;
-	if (!px_lex_name(&p->lx, "2d_texture", &t, p->err))
+	if (!px_lex_name(p->lx, "2d_texture", &t, p->err))
 		return 0;
 	int kind = px_texkind_of(t.text);
 	int want = o->prim == PX_POLYGON ? PX_REF_TEX : o->prim == PX_SPATCH ? PX_REF_TES :
 	           o->prim == PX_SBFAST ? PX_REF_TSB : 0;
 	if (want && kind != want)
-		return px_lex_error(p->err, &p->lx, &t, "2d_texture of a %s needs a .%s file, found '%s'",
+		return px_lex_error(p->err, p->lx, &t, "2d_texture of a %s needs a .%s file, found '%s'",
 		                    px_prim_name(o->prim), px_ref_kind_name(want), t.text);
 	if (!want && kind != PX_REF_IMAGE && kind != PX_REF_VID)
-		return px_lex_error(p->err, &p->lx, &t, "2d_texture of a %s needs an image or a .vid file, found '%s'",
+		return px_lex_error(p->err, p->lx, &t, "2d_texture of a %s needs an image or a .vid file, found '%s'",
 		                    px_prim_name(o->prim), t.text);
 	st->have_tex2d = 1;
 	st->tex2d_at.line = key->line;
@@ -368,7 +360,7 @@ static int tex2d_attr(P *p, objstate *st, const px_tok *key)
 }
 
 /* Read the values of attribute a (its keyword was key) into the object. */
-static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *key)
+static int attribute(P *p, px_list_prim *st, const struct attrdef *a, const px_tok *key)
 {
 	px_object *o = &st->lo->o;
 	px_tok t, at;
@@ -377,7 +369,7 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 	char d[80], sug[64];
 	switch (a->id) {
 	case A_FRAME:
-		if (!px_lex_int(&p->lx, "frame", 1, p->s->frame_count, &n, p->err))
+		if (!px_lex_int(p->lx, "frame", 1, p->s->frame_count, &n, p->err))
 			return 0;
 		o->frame = (int)n;
 		return 1;
@@ -396,7 +388,7 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 		if (!nums(p, a->name, 1, v, &at))
 			return 0;
 		if (v[0] == 0)
-			return px_lex_error(p->err, &p->lx, &at, "scale 0 would flatten the object");
+			return px_lex_error(p->err, p->lx, &at, "scale 0 would flatten the object");
 		post(o, px_m4_scale(v[0], v[0], v[0]));
 		return 1;
 	case A_TR_MATRIX: {
@@ -404,7 +396,7 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 		if (!nums(p, a->name, 12, v, &at) || !nums(p, a->name, 4, v + 12, &row4))
 			return 0;
 		if (v[12] != 0 || v[13] != 0 || v[14] != 0 || v[15] != 1)
-			return px_lex_error(p->err, &p->lx, &row4, "the last row of tr_matrix must be 0 0 0 1");
+			return px_lex_error(p->err, p->lx, &row4, "the last row of tr_matrix must be 0 0 0 1");
 		/* written row i = image of local axis i: the linear part is the
 		 * transpose of the written 3x3; column 4 is the translation */
 		px_mat4 m = px_m4_identity();
@@ -438,7 +430,7 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 	case A_INNER_RADIUS: return positive(p, a->name, &o->inner_radius);
 	case A_OUTER_RADIUS:
 		st->have_outer = 1;
-		if (!px_lex_peek(&p->lx, &at, p->err))
+		if (!px_lex_peek(p->lx, &at, p->err))
 			return 0;
 		st->outer_at.line = at.line;
 		st->outer_at.col = at.col;
@@ -451,12 +443,12 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 		if (!nums(p, a->name, 1, &o->fov, &at))
 			return 0;
 		if (!(o->fov > 0 && o->fov < 180))
-			return px_lex_error(p->err, &p->lx, &at, "fov must lie between 0 and 180 degrees, found %s", at.text);
+			return px_lex_error(p->err, p->lx, &at, "fov must lie between 0 and 180 degrees, found %s", at.text);
 		return 1;
 	case A_NEAR: return positive(p, a->name, &o->near);
 	case A_SHADE: return shade_attr(p, st, key);
 	case A_BACKGROUND: case A_FOREGROUND:
-		if (!px_lex_int(&p->lx, a->name, -2147483647L, 2147483647L, &n, p->err))
+		if (!px_lex_int(p->lx, a->name, -2147483647L, 2147483647L, &n, p->err))
 			return 0;
 		o->order = a->id == A_BACKGROUND ? PX_BACKGROUND : PX_FOREGROUND;
 		o->priority = (int)n;
@@ -473,16 +465,16 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 	case A_DITHER: o->flags |= PX_F_DITHER; return 1;
 	case A_TRANSPARENT:
 		if (o->flags & PX_F_SHADOW)
-			return px_lex_error(p->err, &p->lx, key, "transparent objects cast no shadows");
+			return px_lex_error(p->err, p->lx, key, "transparent objects cast no shadows");
 		o->flags |= PX_F_TRANSPARENT;
 		return 1;
 	case A_SHADOW:
 		if (o->flags & PX_F_TRANSPARENT)
-			return px_lex_error(p->err, &p->lx, key, "transparent objects cast no shadows");
+			return px_lex_error(p->err, p->lx, key, "transparent objects cast no shadows");
 		if (!nums(p, a->name, 4, o->shadow, &at))
 			return 0;
 		if (o->shadow[0] == 0 && o->shadow[1] == 0 && o->shadow[2] == 0)
-			return px_lex_error(p->err, &p->lx, &at, "the shadow plane needs a b c other than 0 0 0");
+			return px_lex_error(p->err, p->lx, &at, "the shadow plane needs a b c other than 0 0 0");
 		o->flags |= PX_F_SHADOW;
 		return 1;
 	case A_INVISO:
@@ -490,12 +482,12 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 			if (!nums(p, a->name, 1, &o->inviso[i], &at))
 				return 0;
 			if (o->inviso[i] < 0 || o->inviso[i] > 255)
-				return px_lex_error(p->err, &p->lx, &at, "inviso values must lie in 0..255, found %s", at.text);
+				return px_lex_error(p->err, p->lx, &at, "inviso values must lie in 0..255, found %s", at.text);
 		}
 		o->flags |= PX_F_INVISO;
 		return 1;
 	case A_TYPE: {
-		if (!px_lex_next(&p->lx, &t, p->err))
+		if (!px_lex_next(p->lx, &t, p->err))
 			return 0;
 		int ty = t.kind == PX_TOK_WORD ? px_light_lookup(t.text) : 0;
 		if (!ty) {
@@ -505,7 +497,7 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 			sug[0] = 0;
 			if (t.kind == PX_TOK_WORD)
 				suggest(t.text, names, PX_LIGHT_MAX, sug, sizeof sug);
-			return px_lex_error(p->err, &p->lx, &t, "unknown light type %s%s", px_tok_desc(&t, d, sizeof d), sug);
+			return px_lex_error(p->err, p->lx, &t, "unknown light type %s%s", px_tok_desc(&t, d, sizeof d), sug);
 		}
 		o->light_type = ty;
 		return 1;
@@ -523,17 +515,17 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 		if (!positive(p, a->name, &o->octaves))
 			return 0;
 		if (o->octaves > 1000)
-			return px_lex_error(p->err, &p->lx, key, "octaves must be at most 1000, found %.17g", o->octaves);
+			return px_lex_error(p->err, p->lx, key, "octaves must be at most 1000, found %.17g", o->octaves);
 		return 1;
 	case A_DISPLACEMENT:
-		return px_lex_name(&p->lx, a->name, &t, p->err) &&
+		return px_lex_name(p->lx, a->name, &t, p->err) &&
 		       load(p, PX_DEF_REF, PX_REF_SHADER, &t, &st->lo->use[PX_USE_DISP]);
 	case A_FILE:
-		return px_lex_name(&p->lx, a->name, &t, p->err) &&
+		return px_lex_name(p->lx, a->name, &t, p->err) &&
 		       load(p, o->prim == PX_POLYGON ? PX_DEF_MESH : PX_DEF_GRID, 0, &t, &st->lo->use[PX_USE_MESH]);
 	case A_2D_TEXTURE: return tex2d_attr(p, st, key);
 	case A_3D_TEXTURE:
-		return px_lex_name(&p->lx, a->name, &t, p->err) &&
+		return px_lex_name(p->lx, a->name, &t, p->err) &&
 		       load(p, PX_DEF_REF, PX_REF_3DT, &t, &st->lo->use[PX_USE_TEX3D]);
 	}
 	px_seterr(p->err, PX_EXIT_INTERNAL, "attribute %s has no reader", a->name);
@@ -541,14 +533,14 @@ static int attribute(P *p, objstate *st, const struct attrdef *a, const px_tok *
 }
 
 /* The checks that need the whole object, run at its closing brace. */
-static int finish_object(P *p, objstate *st)
+static int finish_object(P *p, px_list_prim *st)
 {
 	px_list_obj *lo = st->lo;
 	px_object *o = &lo->o;
 	px_list *s = p->s;
 	const px_tok *nt = &st->name;
 	if ((o->prim == PX_POLYGON || o->prim == PX_SPATCH) && lo->use[PX_USE_MESH] < 0)
-		return px_lex_error(p->err, &p->lx, nt, "%s needs a 'file' attribute (%s)", px_prim_name(o->prim),
+		return px_lex_error(p->err, p->lx, nt, "%s needs a 'file' attribute (%s)", px_prim_name(o->prim),
 		                    o->prim == PX_POLYGON ? "a .spg polygon file" : "a .sp patch file");
 	if (o->prim == PX_RADIANT) {
 		if (!st->have_outer)
@@ -589,6 +581,55 @@ static int finish_object(P *p, objstate *st)
 	return 1;
 }
 
+/* ---- one primitive's attributes, shared with other scene parsers ---- */
+
+void px_list_prim_begin(px_list_prim *st, px_list_obj *lo, int prim, const px_tok *name)
+{
+	memset(st, 0, sizeof *st);
+	st->lo = lo;
+	st->name = *name;
+	px_object_init(&lo->o, prim);
+	lo->line = name->line;
+	lo->col = name->col;
+	for (int u = 0; u < PX_USES; u++)
+		lo->use[u] = -1;
+}
+
+static const struct attrdef *find_attr(const char *name)
+{
+	for (size_t i = 0; i < NATTRS; i++)
+		if (!strcasecmp(attrs[i].name, name))
+			return &attrs[i];
+	return NULL;
+}
+
+int px_list_attr_names(int prim, const char **names, int max)
+{
+	int k = 0;
+	for (size_t i = 0; i < NATTRS && k < max; i++)
+		if ((attrs[i].desc | attrs[i].attr) & B(prim))
+			names[k++] = attrs[i].name;
+	return k;
+}
+
+int px_list_prim_attr(px_list *s, px_lex *lx, const char *dir, px_list_prim *st, const px_tok *key, px_error *err)
+{
+	P p = { s, lx, lx->name, dir, err };
+	int prim = st->lo->o.prim;
+	const struct attrdef *a = find_attr(key->text);
+	if (!a)
+		return -1;
+	if (!((a->desc | a->attr) & B(prim)))
+		return px_lex_error(err, lx, key, "attribute '%s' does not apply to %s", a->name, px_prim_name(prim));
+	return attribute(&p, st, a, key);
+}
+
+int px_list_prim_finish(px_list *s, px_lex *lx, const char *dir, px_list_prim *st, px_error *err)
+{
+	P p = { s, lx, lx->name, dir, err };
+	return finish_object(&p, st);
+}
+
 /* One primitive: NAME already read into name. */
 static int object(P *p, const px_tok *name)
 {
@@ -601,12 +642,12 @@ static int object(P *p, const px_tok *name)
 		for (int i = 1; i <= PX_PRIM_MAX; i++)
 			names[i - 1] = px_prim_name(i);
 		suggest(name->text, names, PX_PRIM_MAX, sug, sizeof sug);
-		return px_lex_error(p->err, &p->lx, name, "unknown primitive '%s'%s", name->text, sug);
+		return px_lex_error(p->err, p->lx, name, "unknown primitive '%s'%s", name->text, sug);
 	}
-	if (!px_lex_next(&p->lx, &t, p->err))
+	if (!px_lex_next(p->lx, &t, p->err))
 		return 0;
 	if (t.kind != PX_TOK_LBRACE)
-		return px_lex_error(p->err, &p->lx, &t, "expected '{' after %s, found %s", px_prim_name(prim),
+		return px_lex_error(p->err, p->lx, &t, "expected '{' after %s, found %s", px_prim_name(prim),
 		                    px_tok_desc(&t, d, sizeof d));
 	if (s->nobj == s->capobj) {
 		int nc = s->capobj ? s->capobj * 2 : 16;
@@ -622,44 +663,28 @@ static int object(P *p, const px_tok *name)
 		s->obj = q;
 		s->capobj = nc;
 	}
-	objstate st;
-	memset(&st, 0, sizeof st);
-	st.lo = &s->obj[s->nobj];
-	st.name = *name;
-	px_object_init(&st.lo->o, prim);
-	st.lo->line = name->line;
-	st.lo->col = name->col;
-	for (int u = 0; u < PX_USES; u++)
-		st.lo->use[u] = -1;
+	px_list_prim st;
+	px_list_prim_begin(&st, &s->obj[s->nobj], prim, name);
 	for (;;) {
-		if (!px_lex_next(&p->lx, &t, p->err))
+		if (!px_lex_next(p->lx, &t, p->err))
 			return 0;
 		if (t.kind == PX_TOK_RBRACE)
 			break;
 		if (t.kind == PX_TOK_EOF)
-			return px_lex_error(p->err, &p->lx, &t, "missing '}' at end of file (%s opened at %d:%d)",
+			return px_lex_error(p->err, p->lx, &t, "missing '}' at end of file (%s opened at %d:%d)",
 			                    px_prim_name(prim), name->line, name->col);
 		if (t.kind != PX_TOK_WORD)
-			return px_lex_error(p->err, &p->lx, &t, "expected an attribute of %s, found %s", px_prim_name(prim),
+			return px_lex_error(p->err, p->lx, &t, "expected an attribute of %s, found %s", px_prim_name(prim),
 			                    px_tok_desc(&t, d, sizeof d));
-		const struct attrdef *a = NULL;
-		for (size_t i = 0; i < NATTRS; i++)
-			if (!strcasecmp(attrs[i].name, t.text))
-				a = &attrs[i];
-		if (!a) {
+		int r = px_list_prim_attr(s, p->lx, p->dir, &st, &t, p->err);
+		if (r < 0) {
 			const char *names[NATTRS];
-			int k = 0;
-			for (size_t i = 0; i < NATTRS; i++)
-				if ((attrs[i].desc | attrs[i].attr) & B(prim))
-					names[k++] = attrs[i].name;
+			int k = px_list_attr_names(prim, names, (int)NATTRS);
 			suggest(t.text, names, k, sug, sizeof sug);
-			return px_lex_error(p->err, &p->lx, &t, "unknown attribute '%s' for %s%s", t.text,
+			return px_lex_error(p->err, p->lx, &t, "unknown attribute '%s' for %s%s", t.text,
 			                    px_prim_name(prim), sug);
 		}
-		if (!((a->desc | a->attr) & B(prim)))
-			return px_lex_error(p->err, &p->lx, &t, "attribute '%s' does not apply to %s", a->name,
-			                    px_prim_name(prim));
-		if (!attribute(p, &st, a, &t))
+		if (!r)
 			return 0;
 	}
 	if (!finish_object(p, &st))
@@ -685,6 +710,7 @@ void px_list_free(px_list *s)
 int px_list_parse(px_list *s, const char *buf, size_t n, const char *name, const char *dir, px_error *err)
 {
 	P p;
+	px_lex lx;
 	px_tok t, count_at;
 	char d[80];
 	long v;
@@ -692,38 +718,39 @@ int px_list_parse(px_list *s, const char *buf, size_t n, const char *name, const
 	p.name = name;
 	p.dir = dir;
 	p.err = err;
-	px_lex_init(&p.lx, buf, n, name);
-	if (!px_lex_next(&p.lx, &t, err))
+	p.lx = &lx;
+	px_lex_init(p.lx, buf, n, name);
+	if (!px_lex_next(p.lx, &t, err))
 		return 0;
 	if (!px_tok_is(&t, "list"))
-		return px_lex_error(err, &p.lx, &t, "expected 'list' at the start of a .list file, found %s",
+		return px_lex_error(err, p.lx, &t, "expected 'list' at the start of a .list file, found %s",
 		                    px_tok_desc(&t, d, sizeof d));
-	if (!px_lex_next(&p.lx, &t, err))
+	if (!px_lex_next(p.lx, &t, err))
 		return 0;
 	if (!px_tok_is(&t, "frame_count"))
-		return px_lex_error(err, &p.lx, &t, "expected 'frame_count', found %s", px_tok_desc(&t, d, sizeof d));
-	if (!px_lex_int(&p.lx, "frame_count", 1, 100000, &v, err))
+		return px_lex_error(err, p.lx, &t, "expected 'frame_count', found %s", px_tok_desc(&t, d, sizeof d));
+	if (!px_lex_int(p.lx, "frame_count", 1, 100000, &v, err))
 		return 0;
 	s->frame_count = (int)v;
-	if (!px_lex_next(&p.lx, &t, err))
+	if (!px_lex_next(p.lx, &t, err))
 		return 0;
 	if (!px_tok_is(&t, "object_count"))
-		return px_lex_error(err, &p.lx, &t, "expected 'object_count', found %s", px_tok_desc(&t, d, sizeof d));
-	if (!px_lex_peek(&p.lx, &count_at, err) || !px_lex_int(&p.lx, "object_count", 0, 1 << 26, &v, err))
+		return px_lex_error(err, p.lx, &t, "expected 'object_count', found %s", px_tok_desc(&t, d, sizeof d));
+	if (!px_lex_peek(p.lx, &count_at, err) || !px_lex_int(p.lx, "object_count", 0, 1 << 26, &v, err))
 		return 0;
 	s->object_count = (int)v;
 	for (;;) {
-		if (!px_lex_next(&p.lx, &t, err))
+		if (!px_lex_next(p.lx, &t, err))
 			return 0;
 		if (t.kind == PX_TOK_EOF)
 			break;
 		if (t.kind != PX_TOK_WORD)
-			return px_lex_error(err, &p.lx, &t, "expected a primitive name, found %s", px_tok_desc(&t, d, sizeof d));
+			return px_lex_error(err, p.lx, &t, "expected a primitive name, found %s", px_tok_desc(&t, d, sizeof d));
 		if (!object(&p, &t))
 			return 0;
 	}
 	if (s->nobj != s->object_count)
-		return px_lex_error(err, &p.lx, &count_at, "object_count is %d but the file has %d object%s",
+		return px_lex_error(err, p.lx, &count_at, "object_count is %d but the file has %d object%s",
 		                    s->object_count, s->nobj, s->nobj == 1 ? "" : "s");
 	return 1;
 }
@@ -785,6 +812,33 @@ static int emit_def(px_list *s, px_list_def *d, px_writer *w, px_buf *b, px_erro
 	return px_write_record(w, type, b->p, b->len, err);
 }
 
+int px_list_emit_object(px_list *s, px_writer *w, const px_list_obj *lo, const px_object *obj, px_buf *b,
+                        px_error *err)
+{
+	uint32_t ids[PX_USES] = { 0 };
+	for (int u = 0; u < PX_USES; u++) {
+		if (lo->use[u] < 0)
+			continue;
+		px_list_def *d = &s->def[lo->use[u]];
+		if (!d->id && !emit_def(s, d, w, b, err))
+			return 0;
+		ids[u] = d->id;
+	}
+	px_object o = *obj;
+	o.mesh = ids[PX_USE_MESH];
+	o.material = ids[PX_USE_MATERIAL];
+	o.tex2d = ids[PX_USE_TEX2D];
+	o.tex3d = ids[PX_USE_TEX3D];
+	o.displacement = ids[PX_USE_DISP];
+	px_buf_reset(b);
+	px_object_encode(&o, b);
+	if (b->oom) {
+		px_seterr(err, PX_EXIT_IO, "out of memory");
+		return 0;
+	}
+	return px_write_record(w, PX_REC_OBJECT, b->p, b->len, err);
+}
+
 int px_list_emit(px_list *s, px_writer *w, int first, int last, px_error *err)
 {
 	px_buf b = { 0 };
@@ -812,29 +866,7 @@ int px_list_emit(px_list *s, px_writer *w, int first, int last, px_error *err)
 		if (!px_write_frame_begin(w, f, err))
 			goto done;
 		for (int k = f > 1 ? start[f - 1] : 0; k < start[f]; k++) {
-			px_list_obj *lo_ = &s->obj[order[k]];
-			uint32_t ids[PX_USES] = { 0 };
-			for (int u = 0; u < PX_USES; u++) {
-				if (lo_->use[u] < 0)
-					continue;
-				px_list_def *d = &s->def[lo_->use[u]];
-				if (!d->id && !emit_def(s, d, w, &b, err))
-					goto done;
-				ids[u] = d->id;
-			}
-			px_object o = lo_->o;
-			o.mesh = ids[PX_USE_MESH];
-			o.material = ids[PX_USE_MATERIAL];
-			o.tex2d = ids[PX_USE_TEX2D];
-			o.tex3d = ids[PX_USE_TEX3D];
-			o.displacement = ids[PX_USE_DISP];
-			px_buf_reset(&b);
-			px_object_encode(&o, &b);
-			if (b.oom) {
-				px_seterr(err, PX_EXIT_IO, "out of memory");
-				goto done;
-			}
-			if (!px_write_record(w, PX_REC_OBJECT, b.p, b.len, err))
+			if (!px_list_emit_object(s, w, &s->obj[order[k]], &s->obj[order[k]].o, &b, err))
 				goto done;
 		}
 		if (!px_write_frame_end(w, err))

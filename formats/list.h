@@ -11,6 +11,14 @@
  *                                             1..frame_count) with their definitions
  *   px_list_free(s)
  *
+ * One primitive's attributes, for other parsers that embed primitives
+ * (anitroll's .atm graphic nodes), loading definitions into s->def:
+ *   px_list_prim_begin(st, lo, prim, name)            defaults, no definitions
+ *   px_list_prim_attr(s, lx, dir, st, key, err)       the values of attribute key
+ *   px_list_prim_finish(s, lx, dir, st, err)          whole-object checks (closing brace)
+ *   px_list_attr_names(prim, names, max)              attributes prim accepts (suggestions)
+ *   px_list_emit_object(s, w, lo, o, b, err)          o's unsent definitions, then o as OBJ
+ *
  * Nothing is written until the whole scene has parsed and validated, so a
  * bad scene leaves the output empty.
  */
@@ -20,6 +28,7 @@
 #include <stdint.h>
 
 #include "error.h"
+#include "lex.h"
 #include "scene.h"
 #include "scenefiles.h"
 #include "stream.h"
@@ -58,7 +67,27 @@ typedef struct {
 	int emitted_frames;
 } px_list;
 
+/* What a primitive remembers while its attributes are read. */
+typedef struct {
+	px_list_obj *lo;
+	px_tok name;
+	int have_outer, have_tex2d;
+	px_srcpos outer_at, tex2d_at;
+} px_list_prim;
+
 void px_list_init(px_list *s);
+void px_list_prim_begin(px_list_prim *st, px_list_obj *lo, int prim, const px_tok *name);
+/* 1 read, 0 error in err, -1 when key names no primitive attribute at all
+ * (nothing read, err untouched; the caller words the message). The
+ * 'frame' attribute checks against s->frame_count. */
+int px_list_prim_attr(px_list *s, px_lex *lx, const char *dir, px_list_prim *st, const px_tok *key,
+                      px_error *err);
+int px_list_prim_finish(px_list *s, px_lex *lx, const char *dir, px_list_prim *st, px_error *err);
+int px_list_attr_names(int prim, const char **names, int max);
+/* Write the definitions lo uses that have no id yet (ids s->next_id+1, ...),
+ * then o (lo's object, possibly moved) with its ids filled in. b is scratch. */
+int px_list_emit_object(px_list *s, px_writer *w, const px_list_obj *lo, const px_object *o, px_buf *b,
+                        px_error *err);
 int px_list_parse(px_list *s, const char *buf, size_t n, const char *name, const char *dir, px_error *err);
 int px_list_load(px_list *s, const char *path, px_error *err);
 int px_list_emit(px_list *s, px_writer *w, int first, int last, px_error *err);

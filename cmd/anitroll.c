@@ -1,0 +1,115 @@
+/*
+ * anitroll - play a .cnt animation script (its .atm actors and .evt
+ * events) and write one scene-stream frame per animation frame (see
+ * anitroll(1), px-cnt(5), px-atm(5), px-evt(5)).
+ */
+#include <limits.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "anim.h"
+#include "cli.h"
+#include "stream.h"
+
+static const char usage[] = "anitroll [-f FIRST-LAST] [-t] [-q] [-v] [SCRIPT.cnt]";
+
+struct cmdline {
+	const char *input;   /* NULL: stdin */
+	int first, last;     /* frame range */
+	int test, quiet, verbose;
+};
+
+static void parse_cmdline(int argc, char **argv, struct cmdline *c)
+{
+	c->input = NULL;
+	c->first = 1;
+	c->last = INT_MAX;
+	c->test = c->quiet = c->verbose = 0;
+	int i;
+	for (i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (px_cli_common(a, usage))
+			continue;
+		if (!strcmp(a, "--")) {
+			i++;
+			break;
+		}
+		if (a[0] != '-' || !a[1])
+			break;
+		if (!strcmp(a, "-f")) {
+			if (i + 1 >= argc || !px_parse_range(argv[i + 1], &c->first, &c->last))
+				px_die(PX_EXIT_INPUT, "-f needs a frame range FIRST-LAST (e.g. 2-5), found '%s'",
+				       i + 1 < argc ? argv[i + 1] : "nothing");
+			i++;
+		} else if (!strcmp(a, "-t"))
+			c->test = 1;
+		else if (!strcmp(a, "-c"))
+			; /* the original's "keep the whole animation's numbering": always so here */
+		else if (!strcmp(a, "-q"))
+			c->quiet = 1;
+		else if (!strcmp(a, "-v"))
+			c->verbose = 1;
+		else {
+			px_warn("unknown option '%s'", a);
+			px_usage(usage);
+		}
+	}
+	if (i < argc)
+		c->input = argv[i++];
+	if (i < argc) {
+		px_warn("only one script, found '%s' too", argv[i]);
+		px_usage(usage);
+	}
+}
+
+/* "anitroll: frame N of M" on a terminal, rewritten in place. */
+static void progress(int frame, int first, int last, void *arg)
+{
+	(void)arg;
+	fprintf(stderr, "\ranitroll: frame %d (%d-%d)", frame, first, last);
+	if (frame == last)
+		fputc('\n', stderr);
+}
+
+static double seconds(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	px_error err = { 0 };
+	px_anim a;
+	px_cli_init(argc, argv, "anitroll");
+	parse_cmdline(argc, argv, &c);
+	double t0 = seconds();
+	px_anim_init(&a);
+	if (!px_cnt_load(&a, c.input, &err))
+		px_die_err(&err);
+	a.k.test_mode = c.test;
+	/* play once without output: every error shows before a byte is written */
+	if (!px_anim_run(&a, NULL, c.first, c.last, &err))
+		px_die_err(&err);
+	double t1 = seconds();
+	if (!c.quiet && isatty(2))
+		a.progress = progress;
+	px_writer *w = px_writer_open(stdout, "stdout", NULL, px_cmdline(), &err);
+	if (!w)
+		px_die_err(&err);
+	if (!px_anim_run(&a, w, c.first, c.last, &err) || !px_writer_finish(w, &err))
+		px_die_err(&err);
+	px_writer_free(w);
+	if (c.verbose && !c.quiet)
+		fprintf(stderr, "anitroll: %d actors, %d nodes, %d events; %d frames of %d written, %d objects, "
+		        "%u definitions; load+check %.3f s, output %.3f s\n",
+		        a.k.nactor, a.k.nnode, a.nev, a.frames_written, a.k.frame_count, a.objects_written,
+		        (unsigned)a.defs.next_id, t1 - t0, seconds() - t1);
+	px_anim_free(&a);
+	px_finish_stdout();
+	return 0;
+}

@@ -1,0 +1,24 @@
+# examples/anim/Makefile - render every animation here into out/ as PNG series.
+#   make -C examples/anim                 all of them, out/NAME.NNNNN.png
+#   make -C examples/anim out/walk.done   one
+#   make -C examples/anim SIZE="-x 640 -y 480"
+# Each goes through real pipes: anitroll | px-raster | px-encode.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+.DELETE_ON_ERROR:
+PX_BIN ?= ../../bin
+SIZE ?= -x 320 -y 240
+ANIMS := $(wildcard *.cnt)
+DONE := $(patsubst %.cnt,out/%.done,$(ANIMS))
+
+all: $(DONE)
+	@echo "rendered $(words $(ANIMS)) animations into $(CURDIR)/out/"
+
+out/%.done: %.cnt $(wildcard *.atm *.evt *.spg *.ilm) $(PX_BIN)/anitroll $(PX_BIN)/px-raster
+	@mkdir -p out
+	$(PX_BIN)/anitroll $< | $(PX_BIN)/px-raster $(SIZE) | $(PX_BIN)/px-encode -png out/$*
+	@touch $@
+
+clean:
+	rm -rf out
+.PHONY: all clean
