@@ -105,6 +105,7 @@ examples: $(PROGS)
 	$(MAKE) -C examples PX_BIN=$(abspath $(BIN))
 
 bench: $(PROGS)
+	.ci/deps test
 	PX_BIN=$(abspath $(BIN)) tests/bench/run
 
 MAN1 := $(wildcard man/man1/*.1)
