@@ -11,14 +11,27 @@ SIZE ?= -x 640 -y 480
 SCENES := $(wildcard *.list)
 DONE := $(patsubst %.list,out/%.done,$(SCENES))
 
-all: $(DONE)
-	@echo "rendered $(words $(SCENES)) scenes into $(CURDIR)/out/"
+all: $(DONE) out/gallery-sky.done anim
+	@echo "rendered $(words $(SCENES)) scenes and out/gallery-sky into $(CURDIR)/out/"
 
+# parse, render, antialias the edges, encode
 out/%.done: %.list $(wildcard *.spg *.sp *.ilm) $(PX_BIN)/px-raster
 	@mkdir -p out
-	$(PX_BIN)/px-parse $< | $(PX_BIN)/px-raster $(SIZE) | $(PX_BIN)/px-encode -png out/$*
+	$(PX_BIN)/px-parse $< | $(PX_BIN)/px-raster $(SIZE) | $(PX_BIN)/px-aa -ae | $(PX_BIN)/px-encode -png out/$*
 	@touch $@
+
+# every stage: 2x2 supersampling reduced by px-aa, then a background
+# canvas under the render (the guide's "background canvas" tip)
+out/gallery-sky.done: gallery.list textures/sky.png $(PX_BIN)/px-raster
+	@mkdir -p out
+	$(PX_BIN)/px-parse gallery.list | $(PX_BIN)/px-raster $(SIZE) -s 2 | $(PX_BIN)/px-aa -r gauss | \
+		$(PX_BIN)/px-composite -bg textures/sky.png | $(PX_BIN)/px-encode -png out/gallery-sky
+	@touch $@
+
+anim:
+	$(MAKE) -C anim PX_BIN=$(abspath $(PX_BIN))
 
 clean:
 	rm -rf out
-.PHONY: all clean
+	$(MAKE) -C anim clean
+.PHONY: all clean anim
