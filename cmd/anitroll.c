@@ -39,10 +39,7 @@ static void parse_cmdline(int argc, char **argv, struct cmdline *c)
 		if (a[0] != '-' || !a[1])
 			break;
 		if (!strcmp(a, "-f")) {
-			if (i + 1 >= argc || !px_parse_range(argv[i + 1], &c->first, &c->last))
-				px_die(PX_EXIT_INPUT, "-f needs a frame range FIRST-LAST (e.g. 2-5), found '%s'",
-				       i + 1 < argc ? argv[i + 1] : "nothing");
-			i++;
+			px_cli_frames(argc, argv, &i, &c->first, &c->last);
 		} else if (!strcmp(a, "-t"))
 			c->test = 1;
 		else if (!strcmp(a, "-c"))

@@ -38,12 +38,9 @@ static void parse_cmdline(int argc, char **argv, struct cmdline *c)
 			c->opts.summary = 1;
 		else if (!strcmp(a, "-l"))
 			c->list = 1;
-		else if (!strcmp(a, "-f")) {
-			if (++i >= argc)
-				px_die(PX_EXIT_INPUT, "-f needs a frame range FIRST-LAST");
-			if (!px_parse_range(argv[i], &c->opts.first, &c->opts.last))
-				px_die(PX_EXIT_INPUT, "bad frame range '%s' (use N, N-M, N- or -M, frames from 1)", argv[i]);
-		} else
+		else if (!strcmp(a, "-f"))
+			px_cli_frames(argc, argv, &i, &c->opts.first, &c->opts.last);
+		else
 			px_die(PX_EXIT_INPUT, "unknown option '%s'\nusage: %s", a, usage);
 	}
 	if (i < argc)

@@ -171,6 +171,16 @@ int px_parse_range(const char *s, int *first, int *last)
 	return 1;
 }
 
+void px_cli_frames(int argc, char **argv, int *i, int *first, int *last)
+{
+	if (*i + 1 >= argc)
+		px_die(PX_EXIT_INPUT, "-f needs a frame range FIRST-LAST (e.g. 2-5)");
+	++*i;
+	if (!px_parse_range(argv[*i], first, last))
+		px_die(PX_EXIT_INPUT, "bad frame range '%s': -f needs a frame range N, N-M, N- or -M (frames from 1)",
+		       argv[*i]);
+}
+
 void px_finish_stdout(void)
 {
 	if (fflush(stdout) != 0 || ferror(stdout)) {

@@ -9,6 +9,7 @@
  *   px_die(status, fmt, ...)           the same, then exit(status)
  *   px_die_err(err)                    print err (unless EPIPE) and exit with its status
  *   px_parse_range(s, &first, &last)   "N", "N-M", "N-" or "-M" frame ranges
+ *   px_cli_frames(argc, argv, &i, &first, &last)  take "-f RANGE" at argv[i], or die
  *   px_parse_int/px_parse_double       whole-string numbers with range checks
  *   px_finish_stdout()                 flush stdout; report a write error (exit 2)
  *
@@ -32,6 +33,9 @@ _Noreturn void px_die(int status, const char *fmt, ...) __attribute__((format(pr
 _Noreturn void px_die_err(const px_error *err);
 _Noreturn void px_usage(const char *usage);
 int px_parse_range(const char *s, int *first, int *last);
+/* argv[*i] is "-f": parse the range after it into first/last and step *i
+ * over it; a missing or bad range ends the program with a usage message. */
+void px_cli_frames(int argc, char **argv, int *i, int *first, int *last);
 int px_parse_int(const char *s, long lo, long hi, long *out);
 int px_parse_double(const char *s, double *out);
 void px_finish_stdout(void);
