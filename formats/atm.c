@@ -133,47 +133,6 @@ typedef struct {
 	int actor;
 } A;
 
-/* Edit distance, for "did you mean". */
-static int distance(const char *s, const char *t)
-{
-	size_t n = strlen(s), m = strlen(t);
-	int row[64];
-	if (n > 63 || m > 63)
-		return 99;
-	for (size_t j = 0; j <= m; j++)
-		row[j] = (int)j;
-	for (size_t i = 1; i <= n; i++) {
-		int diag = row[0];
-		row[0] = (int)i;
-		for (size_t j = 1; j <= m; j++) {
-			int up = row[j], v = diag + ((s[i - 1] | 32) != (t[j - 1] | 32));
-			if (up + 1 < v)
-				v = up + 1;
-			if (row[j - 1] + 1 < v)
-				v = row[j - 1] + 1;
-			row[j] = v;
-			diag = up;
-		}
-	}
-	return row[m];
-}
-
-static void suggest(const char *w, const char *const *names, int n, char *out, size_t size)
-{
-	int best = 3;
-	const char *b = NULL;
-	for (int i = 0; i < n; i++) {
-		int d = distance(w, names[i]);
-		if (d < best) {
-			best = d;
-			b = names[i];
-		}
-	}
-	if (b)
-		snprintf(out, size, " (did you mean '%s'?)", b);
-	else
-		out[0] = 0;
-}
 
 static int nums(A *p, const char *what, int n, double *v, px_tok *at)
 {
@@ -405,7 +364,7 @@ static int open_node_at(A *p, open_node **stack, int *sp, int *cap, const px_tok
 				names[k++] = types[i].alias;
 		}
 		if (t->kind == PX_TOK_WORD)
-			suggest(t->text, names, k, sug, sizeof sug);
+			px_lex_suggest(t->text, names, k, sug, sizeof sug);
 		else
 			sug[0] = 0;
 		return px_lex_error(p->err, p->lx, t, "expected a node type (quark, neutron, electron, ...), found %s%s",
@@ -595,7 +554,7 @@ int px_atm_parse(px_anim *a, const char *buf, size_t len, const char *name, cons
 					names[k++] = nattrs[i].name;
 			if (n->kind == PX_NODE_GRAPHIC)
 				k += px_list_attr_names(n->prim, names + k, 128 - k);
-			suggest(t->text, names, k, sug, sizeof sug);
+			px_lex_suggest(t->text, names, k, sug, sizeof sug);
 			px_lex_error(err, &lx, t, "unknown attribute '%s' for %s%s", t->text, kind_name(n), sug);
 			goto done;
 		}

@@ -107,54 +107,6 @@ static const struct attrdef {
 };
 #define NATTRS (sizeof attrs / sizeof attrs[0])
 
-/* ---- suggestions ---- */
-
-/* Edit distance of a and b, case-insensitive; strings longer than 63
- * bytes count as far apart. */
-static int distance(const char *a, const char *b)
-{
-	size_t n = strlen(a), m = strlen(b);
-	int row[64];
-	if (n > 63 || m > 63)
-		return 99;
-	for (size_t j = 0; j <= m; j++)
-		row[j] = (int)j;
-	for (size_t i = 1; i <= n; i++) {
-		int diag = row[0];
-		row[0] = (int)i;
-		for (size_t j = 1; j <= m; j++) {
-			int up = row[j];
-			int cost = (a[i - 1] | 32) != (b[j - 1] | 32);
-			int v = diag + cost;
-			if (up + 1 < v)
-				v = up + 1;
-			if (row[j - 1] + 1 < v)
-				v = row[j - 1] + 1;
-			row[j] = v;
-			diag = up;
-		}
-	}
-	return row[m];
-}
-
-/* " (did you mean 'x'?)" for the closest of words within distance 2, else "". */
-static void suggest(const char *word, const char *const *words, int n, char *out, size_t size)
-{
-	int best = 3;
-	const char *w = NULL;
-	for (int i = 0; i < n; i++) {
-		int d = distance(word, words[i]);
-		if (d < best) {
-			best = d;
-			w = words[i];
-		}
-	}
-	if (w)
-		snprintf(out, size, " (did you mean '%s'?)", w);
-	else
-		out[0] = 0;
-}
-
 /* ---- parser state ---- */
 
 typedef struct {
@@ -313,7 +265,7 @@ static int shade_attr(P *p, px_list_prim *st, const px_tok *key)
 			if (px_shade_allowed(o->prim, i))
 				names[k++] = px_shade_name(i);
 		if (t.kind == PX_TOK_WORD)
-			suggest(t.text, names, k, sug, sizeof sug);
+			px_lex_suggest(t.text, names, k, sug, sizeof sug);
 		else
 			sug[0] = 0;
 		return px_lex_error(p->err, p->lx, &t, "unknown shade type %s%s", px_tok_desc(&t, d, sizeof d), sug);
@@ -496,7 +448,7 @@ static int attribute(P *p, px_list_prim *st, const struct attrdef *a, const px_t
 				names[i - 1] = px_light_name(i);
 			sug[0] = 0;
 			if (t.kind == PX_TOK_WORD)
-				suggest(t.text, names, PX_LIGHT_MAX, sug, sizeof sug);
+				px_lex_suggest(t.text, names, PX_LIGHT_MAX, sug, sizeof sug);
 			return px_lex_error(p->err, p->lx, &t, "unknown light type %s%s", px_tok_desc(&t, d, sizeof d), sug);
 		}
 		o->light_type = ty;
@@ -641,7 +593,7 @@ static int object(P *p, const px_tok *name)
 		const char *names[PX_PRIM_MAX];
 		for (int i = 1; i <= PX_PRIM_MAX; i++)
 			names[i - 1] = px_prim_name(i);
-		suggest(name->text, names, PX_PRIM_MAX, sug, sizeof sug);
+		px_lex_suggest(name->text, names, PX_PRIM_MAX, sug, sizeof sug);
 		return px_lex_error(p->err, p->lx, name, "unknown primitive '%s'%s", name->text, sug);
 	}
 	if (!px_lex_next(p->lx, &t, p->err))
@@ -680,7 +632,7 @@ static int object(P *p, const px_tok *name)
 		if (r < 0) {
 			const char *names[NATTRS];
 			int k = px_list_attr_names(prim, names, (int)NATTRS);
-			suggest(t.text, names, k, sug, sizeof sug);
+			px_lex_suggest(t.text, names, k, sug, sizeof sug);
 			return px_lex_error(p->err, p->lx, &t, "unknown attribute '%s' for %s%s", t.text,
 			                    px_prim_name(prim), sug);
 		}
