@@ -275,18 +275,10 @@ int px_cnt_load(px_anim *a, const char *path, px_error *err)
 {
 	char *buf;
 	size_t n;
+	const char *name;
 	char dir[PX_MAX_PATH + 1];
-	px_error e;
-	int std = !path || !strcmp(path, "-");
-	const char *name = std ? "stdin" : path;
-	if (!px_read_file(std ? NULL : path, 0, &buf, &n, &e)) {
-		px_seterr(err, e.status, "%s: %s", name, e.msg);
+	if (!px_read_script(path, &buf, &n, &name, dir, sizeof dir, err))
 		return 0;
-	}
-	if (std)
-		snprintf(dir, sizeof dir, ".");
-	else
-		px_path_dir(path, dir, sizeof dir);
 	int ok = px_cnt_parse(a, buf, n, name, dir, err);
 	free(buf);
 	return ok;

@@ -399,3 +399,22 @@ void px_lex_suggest(const char *word, const char *const *words, int n, char *out
 	else
 		out[0] = 0;
 }
+
+/* ---- top-level scripts ---- */
+
+int px_read_script(const char *path, char **buf, size_t *n, const char **name, char *dir, size_t dn,
+                   px_error *err)
+{
+	px_error e;
+	int std = !path || !strcmp(path, "-");
+	*name = std ? "stdin" : path;
+	if (!px_read_file(std ? NULL : path, 0, buf, n, &e)) {
+		px_seterr(err, e.status, "%s: %s", *name, e.msg);
+		return 0;
+	}
+	if (std)
+		snprintf(dir, dn, ".");
+	else
+		px_path_dir(path, dir, dn);
+	return 1;
+}

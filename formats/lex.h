@@ -18,6 +18,9 @@
  *   px_path_dir(path, dir, n)             directory of a path ("." when none)
  *   px_path_join(dir, name, out, n)       dir/name (name alone for "." or absolute names)
  *   px_read_file(path, regular, &buf, &n, err)    whole file in memory (NULL path or "-": stdin)
+ *   px_read_script(path, &buf, &n, &name, dir, dn, err)  a top-level script: its text, its
+ *                                         name for messages ("stdin") and the directory its
+ *                                         relative names resolve against (".")
  *
  * Tokens are separated by whitespace; '{' and '}' are tokens even when
  * glued to a word; "//" starts a comment to the end of the line (also in
@@ -80,5 +83,7 @@ int px_lex_error(px_error *err, const px_lex *lx, const px_tok *t, const char *f
 void px_path_dir(const char *path, char *dir, size_t n);
 int px_path_join(const char *dir, const char *name, char *out, size_t n);
 int px_read_file(const char *path, int regular, char **buf, size_t *n, px_error *err);
+int px_read_script(const char *path, char **buf, size_t *n, const char **name, char *dir, size_t dn,
+                   px_error *err);
 
 #endif
