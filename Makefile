@@ -85,13 +85,21 @@ $(UNIT): $(patsubst %.c,$(O)/%.o,$(UNIT_SRC)) $(LIBPX)
 # fuzz targets: libFuzzer via clang, built only when check or fuzz runs
 FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
 FUZZ_BIN := $(patsubst tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRC))
-FUZZ_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -D_POSIX_C_SOURCE=200809L -g -O1 -Ilibpx -Iformats $(PKG_CFLAGS) \
-	-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -pthread
+FUZZ_BASE := -std=c11 -D_DEFAULT_SOURCE -D_POSIX_C_SOURCE=200809L -g -O1 -Ilibpx -Iformats $(PKG_CFLAGS) \
+	-fno-sanitize-recover=undefined -pthread
 # assimp is never fuzzed in-process (LIBRARIES.md): its importer stays out
 FUZZ_LIB_SRC := $(filter-out formats/assimp_import.c,$(LIB_SRC))
-build/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_SRC) $(wildcard libpx/*.h formats/*.h)
+FUZZ_OBJ := $(patsubst %.c,build/fuzz/obj/%.o,$(FUZZ_LIB_SRC))
+# the library is instrumented once; each target links it with libFuzzer's main
+build/fuzz/obj/%.o: %.c $(wildcard libpx/*.h formats/*.h)
 	@mkdir -p $(dir $@)
-	clang $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_LIB_SRC) $(LDLIBS)
+	clang $(FUZZ_BASE) -fsanitize=fuzzer-no-link,address,undefined -c -o $@ $<
+build/fuzz/libpx-fuzz.a: $(FUZZ_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+build/fuzz/%: tests/fuzz/%.c build/fuzz/libpx-fuzz.a
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_BASE) -fsanitize=fuzzer,address,undefined -o $@ $< build/fuzz/libpx-fuzz.a $(LDLIBS)
 
 FUZZTIME ?= 10
 check: $(PROGS) $(UNIT) $(FUZZ_BIN)
@@ -107,6 +115,10 @@ examples: $(PROGS)
 bench: $(PROGS)
 	.ci/deps test
 	PX_BIN=$(abspath $(BIN)) tests/bench/run
+
+tradeoff: $(PROGS)
+	.ci/deps test
+	PX_BIN=$(abspath $(BIN)) tests/bench/tradeoff
 
 MAN1 := $(wildcard man/man1/*.1)
 MAN5 := $(wildcard man/man5/*.5)
