@@ -26,6 +26,7 @@
 
 #include "afile.h"
 #include "codecs.h"
+#include "dither.h"
 
 typedef struct {
 	const unsigned char *p;
@@ -170,25 +171,9 @@ out:
 
 /* ---- quantising ---- */
 
-typedef struct {
-	uint32_t c;   /* 0xRRGGBB */
-	uint32_t n;   /* pixels of this colour */
-	uint32_t idx; /* palette index */
-} gif_col;
-
 static int cmp_col(const void *a, const void *b)
 {
-	uint32_t x = ((const gif_col *)a)->c, y = ((const gif_col *)b)->c;
-	return x < y ? -1 : x > y;
-}
-
-static int sort_axis;
-static int cmp_axis(const void *a, const void *b)
-{
-	uint32_t x = ((const gif_col *)a)->c, y = ((const gif_col *)b)->c;
-	uint32_t xa = (x >> (16 - 8 * sort_axis)) & 255, ya = (y >> (16 - 8 * sort_axis)) & 255;
-	if (xa != ya)
-		return xa < ya ? -1 : 1;
+	uint32_t x = ((const px_colour *)a)->c, y = ((const px_colour *)b)->c;
 	return x < y ? -1 : x > y;
 }
 
@@ -198,42 +183,10 @@ static int cmp_u32(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
-typedef struct {
-	size_t lo, hi; /* colours [lo, hi) of the table */
-	int axis, range;
-} gif_box;
-
-static void box_measure(const gif_col *t, gif_box *bx)
-{
-	int mn[3] = { 255, 255, 255 }, mx[3] = { 0, 0, 0 };
-	for (size_t i = bx->lo; i < bx->hi; i++)
-		for (int a = 0; a < 3; a++) {
-			int v = (int)(t[i].c >> (16 - 8 * a)) & 255;
-			if (v < mn[a])
-				mn[a] = v;
-			if (v > mx[a])
-				mx[a] = v;
-		}
-	bx->axis = 0;
-	bx->range = -1;
-	for (int a = 0; a < 3; a++)
-		if (mx[a] - mn[a] > bx->range) {
-			bx->range = mx[a] - mn[a];
-			bx->axis = a;
-		}
-	if (bx->hi - bx->lo < 2)
-		bx->range = -1;
-}
-
 /* Quantise n RGB colours rgb[3*i] (skipping those with opaque[i] == 0
- * when opaque is given) to at most maxcol palette entries pal[3*k].
- * idx[i] gets each pixel's entry; returns the number of entries (0 on
- * out of memory). Exact when the image has at most maxcol colours;
- * otherwise median cut: split the box with the widest channel range at
- * the pixel-weighted median of that channel, entries are the weighted
- * means, and each colour takes its nearest entry (for at most 2^26
- * colour x entry pairs; beyond, its box's entry). Deterministic: every
- * sort is by a total order. */
+ * when opaque is given) to at most maxcol palette entries pal[3*k] with
+ * px_median_cut (dither.h). idx[i] gets each pixel's entry; returns the
+ * number of entries (0 on out of memory). */
 static int quantise(const unsigned char *rgb, const unsigned char *opaque, size_t n, int maxcol,
                     unsigned char *pal, unsigned char *idx)
 {
@@ -249,12 +202,9 @@ static int quantise(const unsigned char *rgb, const unsigned char *opaque, size_
 	for (size_t i = 0; i < m; i++)
 		if (i == 0 || all[i] != all[i - 1])
 			u++;
-	gif_col *t = malloc((u ? u : 1) * sizeof *t);
-	gif_box *bx = malloc((size_t)maxcol * sizeof *bx);
-	if (!t || !bx) {
+	px_colour *t = malloc((u ? u : 1) * sizeof *t);
+	if (!t) {
 		free(all);
-		free(t);
-		free(bx);
 		return 0;
 	}
 	u = 0;
@@ -267,89 +217,18 @@ static int quantise(const unsigned char *rgb, const unsigned char *opaque, size_
 		t[u - 1].n++;
 	}
 	free(all);
-	int nb;
-	if (u == 0) {
-		nb = 1;
-		pal[0] = pal[1] = pal[2] = 0;
-	} else if (u <= (size_t)maxcol) {
-		nb = (int)u;
-		for (size_t i = 0; i < u; i++) {
-			t[i].idx = (uint32_t)i;
-			pal[3 * i] = (unsigned char)(t[i].c >> 16);
-			pal[3 * i + 1] = (unsigned char)(t[i].c >> 8);
-			pal[3 * i + 2] = (unsigned char)t[i].c;
-		}
-	} else {
-		nb = 1;
-		bx[0].lo = 0;
-		bx[0].hi = u;
-		box_measure(t, &bx[0]);
-		while (nb < maxcol) {
-			int best = -1;
-			for (int k = 0; k < nb; k++)
-				if (bx[k].range > 0 && (best < 0 || bx[k].range > bx[best].range))
-					best = k;
-			if (best < 0)
-				break;
-			gif_box *s = &bx[best];
-			sort_axis = s->axis;
-			qsort(t + s->lo, s->hi - s->lo, sizeof *t, cmp_axis);
-			uint64_t total = 0, acc = 0;
-			for (size_t i = s->lo; i < s->hi; i++)
-				total += t[i].n;
-			size_t cut = s->lo + 1;
-			for (size_t i = s->lo; i < s->hi - 1; i++) {
-				acc += t[i].n;
-				cut = i + 1;
-				if (2 * acc >= total)
-					break;
-			}
-			bx[nb].lo = cut;
-			bx[nb].hi = s->hi;
-			s->hi = cut;
-			box_measure(t, s);
-			box_measure(t, &bx[nb]);
-			nb++;
-		}
-		for (int k = 0; k < nb; k++) {
-			uint64_t sum[3] = { 0, 0, 0 }, cnt = 0;
-			for (size_t i = bx[k].lo; i < bx[k].hi; i++) {
-				t[i].idx = (uint32_t)k;
-				cnt += t[i].n;
-				for (int a = 0; a < 3; a++)
-					sum[a] += (uint64_t)((t[i].c >> (16 - 8 * a)) & 255) * t[i].n;
-			}
-			for (int a = 0; a < 3; a++)
-				pal[3 * k + a] = (unsigned char)((sum[a] + cnt / 2) / cnt);
-		}
-		/* each colour to its nearest entry (lowest index on ties) when
-		 * that is affordable; else it keeps its box's entry */
-		if ((uint64_t)u * (uint64_t)nb <= ((uint64_t)1 << 26))
-			for (size_t i = 0; i < u; i++) {
-				int r = (int)(t[i].c >> 16), g = (int)(t[i].c >> 8) & 255, b = (int)t[i].c & 255;
-				long best = -1;
-				for (int k = 0; k < nb; k++) {
-					long dr = r - pal[3 * k], dg = g - pal[3 * k + 1], db = b - pal[3 * k + 2];
-					long d2 = dr * dr + dg * dg + db * db;
-					if (best < 0 || d2 < best) {
-						best = d2;
-						t[i].idx = (uint32_t)k;
-					}
-				}
-			}
-		qsort(t, u, sizeof *t, cmp_col);
-	}
-	for (size_t i = 0; i < n; i++) {
+	px_error e;
+	int nb = px_median_cut(t, u, maxcol, pal, &e);
+	for (size_t i = 0; i < n && nb; i++) {
 		if (opaque && !opaque[i]) {
 			idx[i] = 0;
 			continue;
 		}
-		gif_col key = { (uint32_t)rgb[3 * i] << 16 | (uint32_t)rgb[3 * i + 1] << 8 | rgb[3 * i + 2], 0, 0 };
-		gif_col *hit = bsearch(&key, t, u, sizeof *t, cmp_col);
+		px_colour key = { (uint32_t)rgb[3 * i] << 16 | (uint32_t)rgb[3 * i + 1] << 8 | rgb[3 * i + 2], 0, 0 };
+		px_colour *hit = bsearch(&key, t, u, sizeof *t, cmp_col);
 		idx[i] = hit ? (unsigned char)hit->idx : 0;
 	}
 	free(t);
-	free(bx);
 	return nb;
 }
 

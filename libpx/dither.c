@@ -63,10 +63,6 @@ int px_palette_count(px_palette *p, const unsigned char *rgb, const unsigned cha
 }
 
 typedef struct {
-	uint32_t c, n;
-} colour;
-
-typedef struct {
 	size_t lo, hi;   /* colours [lo, hi) */
 	int axis, range;
 } box;
@@ -79,14 +75,20 @@ static int chan(uint32_t c, int a)
 static int sort_axis;
 static int cmp_axis(const void *a, const void *b)
 {
-	uint32_t x = ((const colour *)a)->c, y = ((const colour *)b)->c;
+	uint32_t x = ((const px_colour *)a)->c, y = ((const px_colour *)b)->c;
 	int xa = chan(x, sort_axis), ya = chan(y, sort_axis);
 	if (xa != ya)
 		return xa < ya ? -1 : 1;
 	return x < y ? -1 : x > y;
 }
 
-static void measure(const colour *t, box *b)
+static int cmp_colour(const void *a, const void *b)
+{
+	uint32_t x = ((const px_colour *)a)->c, y = ((const px_colour *)b)->c;
+	return x < y ? -1 : x > y;
+}
+
+static void measure(const px_colour *t, box *b)
 {
 	int mn[3] = { 255, 255, 255 }, mx[3] = { 0, 0, 0 };
 	for (size_t i = b->lo; i < b->hi; i++)
@@ -106,12 +108,12 @@ static void measure(const colour *t, box *b)
 		b->range = -1;
 }
 
-static int nearest(const px_palette *p, uint32_t c)
+static int nearest(const unsigned char *pal, int n, uint32_t c)
 {
 	int r = chan(c, 0), g = chan(c, 1), b = chan(c, 2), best = 0;
 	long bd = -1;
-	for (int k = 0; k < p->n; k++) {
-		long dr = r - p->rgb[3 * k], dg = g - p->rgb[3 * k + 1], db = b - p->rgb[3 * k + 2];
+	for (int k = 0; k < n; k++) {
+		long dr = r - pal[3 * k], dg = g - pal[3 * k + 1], db = b - pal[3 * k + 2];
 		long d = dr * dr + dg * dg + db * db;
 		if (bd < 0 || d < bd) {
 			bd = d;
@@ -121,25 +123,90 @@ static int nearest(const px_palette *p, uint32_t c)
 	return best;
 }
 
-int px_palette_build(px_palette *p, int maxcol, px_error *err)
+int px_median_cut(px_colour *t, size_t u, int maxcol, unsigned char *pal, px_error *err)
 {
 	if (maxcol < 1 || maxcol > 256) {
 		px_seterr(err, PX_EXIT_INTERNAL, "palette of %d colours", maxcol);
 		return 0;
 	}
+	if (u == 0) {
+		memset(pal, 0, 3);
+		return 1;
+	}
+	/* a total order first, so that the result depends on the counts only */
+	qsort(t, u, sizeof *t, cmp_colour);
+	if (u <= (size_t)maxcol) {
+		for (size_t i = 0; i < u; i++) {
+			t[i].idx = (uint32_t)i;
+			for (int a = 0; a < 3; a++)
+				pal[3 * i + a] = (unsigned char)chan(t[i].c, a);
+		}
+		return (int)u;
+	}
+	box *bx = malloc((size_t)maxcol * sizeof *bx);
+	if (!bx) {
+		px_seterr(err, PX_EXIT_IO, "out of memory for a palette of %zu colours", u);
+		return 0;
+	}
+	int nb = 1;
+	bx[0].lo = 0;
+	bx[0].hi = u;
+	measure(t, &bx[0]);
+	while (nb < maxcol) {
+		int best = -1;
+		for (int k = 0; k < nb; k++)
+			if (bx[k].range > 0 && (best < 0 || bx[k].range > bx[best].range))
+				best = k;
+		if (best < 0)
+			break;
+		box *s = &bx[best];
+		sort_axis = s->axis;
+		qsort(t + s->lo, s->hi - s->lo, sizeof *t, cmp_axis);
+		uint64_t total = 0, acc = 0;
+		for (size_t i = s->lo; i < s->hi; i++)
+			total += t[i].n;
+		size_t cut = s->lo + 1;
+		for (size_t i = s->lo; i + 1 < s->hi; i++) {
+			acc += t[i].n;
+			cut = i + 1;
+			if (2 * acc >= total)
+				break;
+		}
+		bx[nb].lo = cut;
+		bx[nb].hi = s->hi;
+		s->hi = cut;
+		measure(t, s);
+		measure(t, &bx[nb]);
+		nb++;
+	}
+	for (int k = 0; k < nb; k++) {
+		uint64_t sum[3] = { 0, 0, 0 }, cnt = 0;
+		for (size_t i = bx[k].lo; i < bx[k].hi; i++) {
+			t[i].idx = (uint32_t)k;
+			cnt += t[i].n;
+			for (int a = 0; a < 3; a++)
+				sum[a] += (uint64_t)chan(t[i].c, a) * t[i].n;
+		}
+		for (int a = 0; a < 3; a++)
+			pal[3 * k + a] = (unsigned char)((sum[a] + cnt / 2) / cnt);
+	}
+	/* each colour to its nearest entry when that is affordable; else it
+	 * keeps its box's entry */
+	if ((uint64_t)u * (uint64_t)nb <= ((uint64_t)1 << 26))
+		for (size_t i = 0; i < u; i++)
+			t[i].idx = (uint32_t)nearest(pal, nb, t[i].c);
+	qsort(t, u, sizeof *t, cmp_colour);
+	free(bx);
+	return nb;
+}
+
+int px_palette_build(px_palette *p, int maxcol, px_error *err)
+{
 	size_t u = 0;
 	for (size_t c = 0; c < NCOL; c++)
 		u += p->hist[c] != 0;
-	if (u == 0) {
-		p->n = 1;
-		memset(p->rgb, 0, 3);
-		return 1;
-	}
-	colour *t = malloc(u * sizeof *t);
-	box *bx = malloc((size_t)maxcol * sizeof *bx);
-	if (!t || !bx) {
-		free(t);
-		free(bx);
+	px_colour *t = malloc((u ? u : 1) * sizeof *t);
+	if (!t) {
 		px_seterr(err, PX_EXIT_IO, "out of memory for a palette of %zu colours", u);
 		return 0;
 	}
@@ -149,67 +216,18 @@ int px_palette_build(px_palette *p, int maxcol, px_error *err)
 			t[u].c = (uint32_t)c;
 			t[u++].n = p->hist[c];
 		}
-	int nb = 1;
-	bx[0].lo = 0;
-	bx[0].hi = u;
-	if (u <= (size_t)maxcol) {
-		nb = (int)u;
-		for (size_t i = 0; i < u; i++) {
-			bx[i].lo = i;
-			bx[i].hi = i + 1;
-		}
-	} else {
-		measure(t, &bx[0]);
-		while (nb < maxcol) {
-			int best = -1;
-			for (int k = 0; k < nb; k++)
-				if (bx[k].range > 0 && (best < 0 || bx[k].range > bx[best].range))
-					best = k;
-			if (best < 0)
-				break;
-			box *s = &bx[best];
-			sort_axis = s->axis;
-			qsort(t + s->lo, s->hi - s->lo, sizeof *t, cmp_axis);
-			uint64_t total = 0, acc = 0;
-			for (size_t i = s->lo; i < s->hi; i++)
-				total += t[i].n;
-			size_t cut = s->lo + 1;
-			for (size_t i = s->lo; i + 1 < s->hi; i++) {
-				acc += t[i].n;
-				cut = i + 1;
-				if (2 * acc >= total)
-					break;
-			}
-			bx[nb].lo = cut;
-			bx[nb].hi = s->hi;
-			s->hi = cut;
-			measure(t, s);
-			measure(t, &bx[nb]);
-			nb++;
-		}
+	int nb = px_median_cut(t, u, maxcol, p->rgb, err);
+	if (!nb) {
+		free(t);
+		return 0;
 	}
 	p->n = nb;
-	for (int k = 0; k < nb; k++) {
-		uint64_t sum[3] = { 0, 0, 0 }, cnt = 0;
-		for (size_t i = bx[k].lo; i < bx[k].hi; i++) {
-			cnt += t[i].n;
-			for (int a = 0; a < 3; a++)
-				sum[a] += (uint64_t)chan(t[i].c, a) * t[i].n;
-		}
-		for (int a = 0; a < 3; a++)
-			p->rgb[3 * k + a] = (unsigned char)((sum[a] + cnt / 2) / cnt);
-	}
-	/* the histogram becomes the colour -> entry table: counted colours
-	 * take their nearest entry when that is affordable (else their
-	 * box's), the rest are found when mapped */
-	int exact = u <= (size_t)maxcol || (uint64_t)u * (uint64_t)nb <= ((uint64_t)1 << 26);
+	/* the histogram becomes the colour -> entry table; colours never
+	 * counted are found when mapped */
 	memset(p->hist, 0xff, NCOL * sizeof *p->hist);
-	for (int k = 0; k < nb; k++)
-		for (size_t i = bx[k].lo; i < bx[k].hi; i++)
-			p->hist[t[i].c] = u <= (size_t)maxcol ? (uint32_t)k
-			                  : exact ? (uint32_t)nearest(p, t[i].c) : (uint32_t)k;
+	for (size_t i = 0; i < u; i++)
+		p->hist[t[i].c] = t[i].idx;
 	free(t);
-	free(bx);
 	return 1;
 }
 
@@ -218,7 +236,7 @@ void px_palette_map(const px_palette *p, unsigned char *rgb, size_t n)
 	for (size_t i = 0; i < n; i++) {
 		uint32_t c = pack(rgb + 3 * i), k = p->hist[c];
 		if (k == UINT32_MAX)
-			k = (uint32_t)nearest(p, c);
+			k = (uint32_t)nearest(p->rgb, p->n, c);
 		memcpy(rgb + 3 * i, p->rgb + 3 * k, 3);
 	}
 }

@@ -9,6 +9,7 @@
  *   px_palette_count(p, rgb, opaque, n, err)   add n colours to the histogram
  *   px_palette_build(p, maxcol, err)  median cut of the histogram into <= maxcol entries
  *   px_palette_map(p, rgb, n)         replace each colour by its palette entry
+ *   px_median_cut(t, u, maxcol, pal, err)   the quantiser both of these and the GIF writer use
  *
  * Ordered dithering replaces the rounding offset 0.5 of floor(v*M + 0.5)
  * by px_dither_offset(x, y): a flat area of any value then averages, over
@@ -29,6 +30,22 @@
 #include "error.h"
 
 int px_dither_bayer8(int x, int y);
+
+/* One distinct colour of an image or animation: 0xRRGGBB, its pixel
+ * count, and (after px_median_cut) its palette entry. */
+typedef struct {
+	uint32_t c, n, idx;
+} px_colour;
+
+/* Quantise u distinct colours t[] into at most maxcol (1..256) entries
+ * pal[3*k]; returns the number of entries (0 on error), each t[i].idx set
+ * and t sorted by colour. Exact when u <= maxcol (entries in colour
+ * order); otherwise median cut: the box with the widest channel range is
+ * split at the pixel-weighted median of that channel, entries are the
+ * rounded weighted means, and each colour takes its nearest entry
+ * (squared RGB distance, lowest index on ties) for at most 2^26
+ * colour x entry pairs, else its box's. With u = 0, one black entry. */
+int px_median_cut(px_colour *t, size_t u, int maxcol, unsigned char *pal, px_error *err);
 double px_dither_offset(int x, int y);
 
 typedef struct {
