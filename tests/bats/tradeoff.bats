@@ -1,0 +1,192 @@
+# tests: px-raster px-aa (the accuracy side of the speed-against-accuracy report)
+# requires: px-parse px-raster px-aa px-compare
+load helper
+
+# Small versions of the reference scenes of tests/bench/tradeoff (same
+# generator, tests/bench/scenes/gen): 160x120, the mesh a 101 x 101 vertex
+# grid (20,000 triangles). Each setting's RMS error against the reference
+# render (phong, raycast on every primitive that allows it, -s 8 reduced by
+# px-aa's box filter) must stay under its bound: the bound is the value
+# measured when the bound was written (the comment next to it) times 1.1
+# plus 0.0005, rounded up to 3 digits, so a regression in accuracy fails
+# make check. Timing is never asserted.
+
+W=160 H=120
+GEN="$ROOT/tests/bench/scenes/gen"
+
+# bounds: scene|setting|shade|raycast|light|px-raster options|px-aa options (- none)|RMS bound
+bounds() {
+	sed -e 's/[ \t]*#.*//' -e '/^$/d' -e 's/^[ \t]*//' <<'ROWS'
+	# gallery: setting|shade|raycast|light|px-raster options|px-aa options|bound
+	gallery|default|phong||full||-|0.0441	# measured 0.0396
+	gallery|shade wfbw|wfbw||full||-|0.202	# measured 0.183
+	gallery|shade bw|bw||full||-|0.151	# measured 0.137
+	gallery|shade constant|constant||full||-|0.0445	# measured 0.0399
+	gallery|shade gouraud|gouraud||full||-|0.0442	# measured 0.0397
+	gallery|shade alex|alex||full||-|0.0444	# measured 0.0399
+	gallery|shade pconstant|pconstant||full||-|0.0445	# measured 0.0399
+	gallery|shade pgouraud|pgouraud||full||-|0.0442	# measured 0.0397
+	gallery|shade palex|palex||full||-|0.0434	# measured 0.039
+	gallery|shade pphong|pphong||full||-|0.0441	# measured 0.0396
+	gallery|raycast|phong|raycast|full||-|0.0434	# measured 0.039
+	gallery|simple_ lights|phong||simple||-|0.0449	# measured 0.0403
+	gallery|-x2|phong||full|-x2|-|0.0772	# measured 0.0697
+	gallery|-i|phong||full|-i|-|0.0745	# measured 0.0672
+	gallery|-x2 -i|phong||full|-x2 -i|-|0.106	# measured 0.0957
+	gallery|-p|phong||full|-p|-|0.235	# measured 0.213
+	gallery|-n|phong||full|-n|-|0.0442	# measured 0.0397
+	gallery|px-aa -ae|phong||full||-ae|0.0289	# measured 0.0258
+	gallery|px-aa -a|phong||full||-a|0.0333	# measured 0.0298
+	gallery|-s 2|phong||full|-s 2||0.0188	# measured 0.0166
+	gallery|-s 2, -r gauss|phong||full|-s 2|-r gauss|0.0167	# measured 0.0146
+	gallery|-s 4|phong||full|-s 4||0.00733	# measured 0.0062
+	gallery|-s 4, -r gauss|phong||full|-s 4|-r gauss|0.0111	# measured 0.0096
+	gallery|-s 4 raycast|phong|raycast|full|-s 4||0.00715	# measured 0.00604
+	# spheres: setting|shade|raycast|light|px-raster options|px-aa options|bound
+	spheres|default|phong||full||-|0.0276	# measured 0.0246
+	spheres|shade wfbw|wfbw||full||-|0.539	# measured 0.489
+	spheres|shade bw|bw||full||-|0.365	# measured 0.331
+	spheres|shade constant|constant||full||-|0.0411	# measured 0.0369
+	spheres|shade gouraud|gouraud||full||-|0.0301	# measured 0.0269
+	spheres|shade alex|alex||full||-|0.041	# measured 0.0368
+	spheres|shade palex|palex||full||-|0.0228	# measured 0.0202
+	spheres|raycast|phong|raycast|full||-|0.0228	# measured 0.0203
+	spheres|simple_ lights|phong||simple||-|0.0313	# measured 0.028
+	spheres|-x2|phong||full|-x2|-|0.0532	# measured 0.0478
+	spheres|-i|phong||full|-i|-|0.0488	# measured 0.0438
+	spheres|-x2 -i|phong||full|-x2 -i|-|0.0768	# measured 0.0694
+	spheres|-p|phong||full|-p|-|0.539	# measured 0.489
+	spheres|-n|phong||full|-n|-|0.0546	# measured 0.0492
+	spheres|px-aa -ae|phong||full||-ae|0.0334	# measured 0.0298
+	spheres|px-aa -a|phong||full||-a|0.0351	# measured 0.0314
+	spheres|-s 2|phong||full|-s 2||0.0124	# measured 0.0108
+	spheres|-s 2, -r gauss|phong||full|-s 2|-r gauss|0.0137	# measured 0.012
+	spheres|-s 4|phong||full|-s 4||0.00783	# measured 0.00666
+	spheres|-s 4, -r gauss|phong||full|-s 4|-r gauss|0.0132	# measured 0.0115
+	spheres|-s 4 raycast|phong|raycast|full|-s 4||0.00708	# measured 0.00598
+	# mesh: setting|shade|raycast|light|px-raster options|px-aa options|bound
+	mesh|default|phong||full||-|0.0312	# measured 0.0278
+	mesh|shade wfbw|wfbw||full||-|0.49	# measured 0.444
+	mesh|shade bw|bw||full||-|0.483	# measured 0.438
+	mesh|shade constant|constant||full||-|0.0328	# measured 0.0293
+	mesh|shade gouraud|gouraud||full||-|0.0312	# measured 0.0279
+	mesh|shade alex|alex||full||-|0.0328	# measured 0.0293
+	mesh|raycast|phong|raycast|full||-|0.0312	# measured 0.0278
+	mesh|simple_ lights|phong||simple||-|0.0719	# measured 0.0649
+	mesh|-x2|phong||full|-x2|-|0.0586	# measured 0.0528
+	mesh|-i|phong||full|-i|-|0.0517	# measured 0.0465
+	mesh|-x2 -i|phong||full|-x2 -i|-|0.0949	# measured 0.0858
+	mesh|-p|phong||full|-p|-|0.49	# measured 0.444
+	mesh|px-aa -ae|phong||full||-ae|0.033	# measured 0.0295
+	mesh|px-aa -a|phong||full||-a|0.0357	# measured 0.032
+	mesh|-s 2|phong||full|-s 2||0.0121	# measured 0.0105
+	mesh|-s 2, -r gauss|phong||full|-s 2|-r gauss|0.0135	# measured 0.0117
+	mesh|-s 4|phong||full|-s 4||0.00609	# measured 0.00508
+	mesh|-s 4, -r gauss|phong||full|-s 4|-r gauss|0.0115	# measured 0.00992
+	mesh|-s 4 raycast|phong|raycast|full|-s 4||0.00609	# measured 0.00508
+	# grazing: setting|shade|raycast|light|px-raster options|px-aa options|bound
+	grazing|default|phong||full||-|0.0144	# measured 0.0126
+	grazing|shade wfbw|wfbw||full||-|0.444	# measured 0.402
+	grazing|shade bw|bw||full||-|0.199	# measured 0.18
+	grazing|shade constant|constant||full||-|0.145	# measured 0.131
+	grazing|shade gouraud|gouraud||full||-|0.131	# measured 0.118
+	grazing|shade alex|alex||full||-|0.0148	# measured 0.013
+	grazing|shade palex|palex||full||-|0.014	# measured 0.0123
+	grazing|raycast|phong|raycast|full||-|0.014	# measured 0.0122
+	grazing|simple_ lights|phong||simple||-|0.145	# measured 0.131
+	grazing|-x2|phong||full|-x2|-|0.0391	# measured 0.0351
+	grazing|-i|phong||full|-i|-|0.0405	# measured 0.0363
+	grazing|-x2 -i|phong||full|-x2 -i|-|0.0442	# measured 0.0396
+	grazing|-p|phong||full|-p|-|0.444	# measured 0.402
+	grazing|px-aa -ae|phong||full||-ae|0.00882	# measured 0.00756
+	grazing|px-aa -a|phong||full||-a|0.0173	# measured 0.0152
+	grazing|-s 2|phong||full|-s 2||0.0129	# measured 0.0113
+	grazing|-s 2, -r gauss|phong||full|-s 2|-r gauss|0.00948	# measured 0.00815
+	grazing|-s 4|phong||full|-s 4||0.00158	# measured 0.000975
+	grazing|-s 4, -r gauss|phong||full|-s 4|-r gauss|0.00425	# measured 0.00341
+	grazing|-s 4 raycast|phong|raycast|full|-s 4||0.0011	# measured 0.000541
+ROWS
+}
+
+prepare() { # SCENE: the scene's template and data files in $T
+	. "$GEN"
+	if [ "$1" = mesh ]; then gen_mesh . 101; else "gen_$1" .; fi
+}
+
+stream() { # SCENE SHADE RAY LIGHT > stream
+	local pl=point fl=far
+	[ "$4" = simple ] && pl=simple_point fl=simple_far
+	variant "$1.tmpl" "$2" "$3" "$pl" "$fl" > v.list
+	px-parse -q v.list
+}
+
+reference() { # SCENE > ref.pxs
+	stream "$1" phong raycast full | px-raster -q -x $W -y $H -s 8 | px-aa -q -r box
+}
+
+render() { # SCENE SHADE RAY LIGHT RASTER AA > stream
+	if [ "$6" = - ]; then
+		stream "$1" "$2" "$3" "$4" | px-raster -q -x $W -y $H $5
+	else
+		stream "$1" "$2" "$3" "$4" | px-raster -q -x $W -y $H $5 | px-aa -q $6
+	fi
+}
+
+rms() { # A B: the RMS difference of the first frame
+	px-compare "$1" "$2" | sed -n 1p | awk '{ print $4 }'
+}
+
+check_scene() { # SCENE: every setting of it under its bound
+	local sc=$1 n=0 bad=0
+	prepare "$sc"
+	reference "$sc" > ref.pxs
+	while IFS='|' read -r s name shade ray light ropt aopt bound; do
+		[ "$s" = "$sc" ] || continue
+		n=$((n + 1))
+		render "$sc" "$shade" "$ray" "$light" "$ropt" "$aopt" > out.pxs
+		if ! px-compare -q -t "$bound" ref.pxs out.pxs; then
+			echo "$sc, $name: RMS $(rms ref.pxs out.pxs) exceeds its bound $bound"
+			bad=$((bad + 1))
+		fi
+		# keep the RMS for the ordering checks
+		printf '%s\t%s\n' "$name" "$(rms ref.pxs out.pxs)" >> rms.txt
+	done < <(bounds)
+	[ "$n" -ge 18 ]
+	[ "$bad" -eq 0 ]
+	# what the knobs promise, whatever the bounds: more samples are more
+	# accurate, and raycast depth is never worse than the z-buffer's
+	get() { awk -F'\t' -v n="$1" '$1 == n { print $2 }' rms.txt; }
+	awk -v a="$(get '-s 4')" -v b="$(get '-s 2')" -v c="$(get default)" -v r="$(get raycast)" \
+		'BEGIN { if (!(a < b && b < c && r <= c * 1.001 && c > 0.005)) { print "-s 4 " a ", -s 2 " b ", default " c ", raycast " r; exit 1 } }'
+}
+
+@test "tradeoff: gallery, every setting within its error bound" {
+	check_scene gallery
+}
+
+@test "tradeoff: 100 spheres with shadows, every setting within its error bound" {
+	check_scene spheres
+}
+
+@test "tradeoff: the mesh, every setting within its error bound" {
+	check_scene mesh
+}
+
+@test "tradeoff: the grazing polygon, every setting within its error bound" {
+	check_scene grazing
+}
+
+@test "tradeoff: the reference render is deterministic, byte for byte, on 1 and 2 threads" {
+	for sc in gallery spheres; do
+		prepare $sc
+		stream $sc phong raycast full > in.pxs
+		px-raster -q -j 1 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > a.pxs
+		px-raster -q -j 1 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > b.pxs
+		px-raster -q -j 2 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > c.pxs
+		cmp a.pxs b.pxs
+		# the streams record their command lines, which differ in -j: compare the records
+		cmp <(sed '1,/^$/d' a.pxs) <(sed '1,/^$/d' c.pxs)
+		# and the reference is not an empty frame
+		px-dump -s a.pxs | grep -q 'PLNE A min 0 max 1 '
+	done
+}

@@ -1,0 +1,131 @@
+# tests: px-raster px-encode (lighting at the extremes)
+# requires: px-parse px-raster px-dump px-encode px-compare pnmtoplainpnm
+load ../bats/helper
+
+# A 20 x 20 square at z = 0 facing the camera at 0 0 5 fills the whole
+# 160x120 view, so each plane's min and max over the frame are the lit
+# colours of the square alone. px-raster(1)'s lighting formula:
+#   KA*ambient + ATT*diffuse*(KD*max(0,N.L) + KS*max(0,R.V)^SPECN) + LUM
+
+setup() {
+	T="$BATS_TEST_TMPDIR"
+	cd "$T" || return 1
+	printf '4 1 0\n-10 10 0\n10 10 0\n10 -10 0\n-10 -10 0\n4 1 2 3 4\n' > sq.spg
+}
+
+material() { # FILE SPECN [LUM]
+	printf 'KA 0.2 0.2 0.2\nKD 0.3 0.3 0.3\nKS 0.4 0.4 0.4\nSPECN %s\nLUM %s %s %s\nno_of_sides 0\n' "$2" "${3:-0}" "${3:-0}" "${3:-0}" > "$1"
+}
+
+scene() { # NAME LIGHT OBJECT...: NAME.pxs at 160x120
+	local n=$1 l=$2
+	shift 2
+	{ printf 'list\nframe_count 1\nobject_count %d\ncamera { location 0 0 5 coa 0 0 0 }\n%s\n' $(($# + 2)) "$l"
+	  printf '%s\n' "$@"; } > "$n.list"
+	px-parse "$n.list" | px-raster -q -x 160 -y 120 > "$n.pxs"
+	px-dump -s "$n.pxs" > "$n.txt"
+	grep -q 'nonfinite 0' "$n.txt"
+	! grep -E 'nan [1-9]|inf [1-9]' "$n.txt"
+	[ "$(grep -c 'nan 0 inf 0' "$n.txt")" -eq 5 ]
+}
+
+field() { # NAME PLANE STAT
+	awk -v p="$2" -v f="$3" '$1 == "PLNE" && $2 == p { for (i = 3; i <= NF; i++) if ($i == f) print $(i+1) }' "$1.txt"
+}
+
+near() { # GOT WANT TOL
+	awk -v g="$1" -v w="$2" -v t="$3" 'BEGIN { d = g - w; if (d < 0) d = -d; if (d > t) { print "got " g ", expected " w " +- " t; exit 1 } }'
+}
+
+# under H FATT_A: R at the brightest pixels for a point light H above the
+# square's centre with fatt FATT_A 0 (1 - FATT_A) (SPECN 20): the four pixels
+# around the axis, their centres half a pixel (5 / 144.853 / 2 units) off it
+# along x and y
+under() {
+	awk -v h="$1" -v a="$2" 'BEGIN { x = 0.5 * 5 / 144.853; lx = -x; ly = -x; lz = h
+		d = sqrt(lx * lx + ly * ly + lz * lz); nl = lz / d
+		rx = -lx / d; ry = -ly / d; rz = 2 * nl - lz / d
+		vx = -x; vy = -x; vz = 5; v = sqrt(vx * vx + vy * vy + vz * vz)
+		rv = (rx * vx + ry * vy + rz * vz) / v; if (rv < 0) rv = 0
+		printf "%.9g\n", 0.06 + 0.7 / (a * d * d + 1 - a) * (0.3 * nl + 0.4 * rv ^ 20) }'
+}
+
+FAR='light { type far direction 0 0 -1 ambient 0.3 0.3 0.3 diffuse 0.7 0.7 0.7 }'
+
+@test "lighting: SPECN 0 gives KS everywhere lit, SPECN 1e6 a highlight narrower than a pixel" {
+	material s0.ilm 0
+	material s6.ilm 1e6
+	for r in "" raycast; do
+		# N.L = 1 everywhere: 0.2 * 0.3 + 0.7 * (0.3 + 0.4 * 1) = 0.55 for SPECN 0
+		scene a "$FAR" "polygon { file sq.spg shade phong s0.ilm $r }"
+		near "$(field a R min)" 0.55 1e-6
+		near "$(field a R max)" 0.55 1e-6
+		# SPECN 1e6: R.V < 1 - 1e-5 at every pixel centre (none lies on the
+		# axis), so the power vanishes: 0.06 + 0.7 * 0.3 = 0.27
+		scene b "$FAR" "polygon { file sq.spg shade phong s6.ilm $r }"
+		near "$(field b R min)" 0.27 1e-6
+		near "$(field b R max)" 0.27 1e-4
+	done
+}
+
+@test "lighting: a light in the surface's plane with fatt 1 0 0 (1/0 at the light) leaves the ambient term" {
+	material m.ilm 20
+	# N.L = 0 at every point of the plane, and the point under the light has
+	# no direction: only KA * ambient = 0.06 anywhere
+	scene a 'light { type point location 0 0 0 fatt 1 0 0 }' 'polygon { file sq.spg shade phong m.ilm }'
+	near "$(field a R min)" 0.06 1e-6
+	near "$(field a R max)" 0.06 1e-6
+}
+
+@test "lighting: a light just above the surface gives huge but finite colours; a negative fatt is refused" {
+	material m.ilm 20
+	# ATT = 1 / d^2 with d = 1e-3 right under it: about 1e6 times the light
+	scene a 'light { type point location 0 0 0.001 fatt 1 0 0 }' 'polygon { file sq.spg shade phong m.ilm }'
+	# the brightest pixels are the four around the axis, their centres half a
+	# pixel (5 / 144.853 / 2 units) off it along x and y: the formula there
+	want=$(under 0.001 1)
+	near "$(field a R max)" "$want" "$(echo "$want * 0.001" | bc -l)"
+	awk -v m="$want" 'BEGIN { exit !(m > 10) }'
+	# a negative fatt term is refused by px-parse: no denominator can be negative
+	printf 'list\nframe_count 1\nobject_count 1\nlight { type point location 0 0 1 fatt 0 0 -1 }\n' > n.list
+	run --separate-stderr px-parse n.list
+	fails_with 1 "px-parse: n.list:4:44: fatt values must be >= 0, found -1"
+	# fatt 0 0 0 turns attenuation off (ATT = 1), equal to fatt 0 0 1 at any distance
+	scene n 'light { type point location 0 0 1 fatt 0 0 1 }' 'polygon { file sq.spg shade phong m.ilm }'
+	scene o 'light { type point location 0 0 1 fatt 0 0 0 }' 'polygon { file sq.spg shade phong m.ilm }'
+	px-compare -m 0 n.pxs o.pxs
+	# and ATT = 1 at d = 1, brightest under the light: about 0.06 + 0.7 * (0.3 + 0.4)
+	near "$(field o R max)" "$(under 1 0)" 1e-5
+}
+
+@test "lighting: a light inside a closed sphere leaves its outside ambient only" {
+	material m.ilm 20
+	for r in "" raycast; do
+		scene a 'light { type point location 0.1 0.2 0 ambient 0.3 0.3 0.3 }' "geosphere { shade phong m.ilm radius 1.5 $r }"
+		near "$(field a R max)" 0.06 1e-6
+		[ "$(field a A max)" = 1 ]
+	done
+	# casting a shadow from inside onto a floor stays finite
+	printf '4 1 0\n-10 -2 10\n-10 -2 -10\n10 -2 -10\n10 -2 10\n4 1 2 3 4\n' > floor.spg
+	scene s 'light { type point location 0.1 0.2 0 }' 'geosphere { shade phong m.ilm radius 1.5 shadow 0 1 0 2 }' \
+		'polygon { file floor.spg shade gouraud m.ilm }'
+}
+
+@test "lighting: colours far above 1 stay unclamped in the stream and clamp to 255 in px-encode" {
+	material hot.ilm 20 1e6
+	material big.ilm 20 1e18
+	material one.ilm 20 1
+	cp "$EX/box.spg" .
+	scene h "$FAR" 'geosphere { shade phong hot.ilm translate -1 0 0 }' 'polygon { file box.spg shade phong big.ilm scale 0.2 translate 1.5 0 0 }'
+	# LUM 1e18 is the largest the parser takes; as a float it stays finite
+	near "$(field h R max)" 1e18 1e12
+	scene o "$FAR" 'geosphere { shade phong one.ilm translate -1 0 0 }' 'polygon { file box.spg shade phong one.ilm scale 0.2 translate 1.5 0 0 }'
+	# LUM 1 already saturates: after clamping both frames are the same picture
+	px-encode -ppm - < h.pxs > h.ppm
+	px-encode -ppm - < o.pxs > o.ppm
+	cmp h.ppm o.ppm
+	# and every drawn pixel is 255 255 255, every other 0 0 0
+	pnmtoplainpnm h.ppm | tail -n +4 | tr -s ' \n' '\n\n' | sed '/^$/d' | sort -u | tr '\n' ' ' > v.txt
+	[ "$(cat v.txt)" = "0 255 " ]
+	px-compare -m 0 h.ppm o.pxs
+}
