@@ -10,7 +10,9 @@
 const char *px_dump_num(char buf[32], double v)
 {
 	v += 0.0; /* -0 prints as 0 */
-	for (int p = 15; p <= 17; p++) {
+	/* 15 digits read back exactly for every normal double that has a
+	 * shorter form; subnormals carry fewer digits, so search from 1 */
+	for (int p = fpclassify(v) == FP_SUBNORMAL ? 1 : 15; p <= 17; p++) {
 		snprintf(buf, 32, "%.*g", p, v);
 		if (!isfinite(v) || strtod(buf, NULL) == v)
 			break;

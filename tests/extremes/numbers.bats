@@ -24,8 +24,10 @@ camera_with() { # VALUE: a scene whose camera location holds VALUE
 	px-parse n.list | px-dump | grep -q 'location 0 0 1e+18 '
 	printf 'list\nframe_count 1\nobject_count 1\ngeosphere { translate 4.9e-324 0 0 radius 1e-310 }\n' > d.list
 	px-parse d.list > d.pxs
-	# the smallest subnormal double, printed in full by px-dump
-	px-dump d.pxs | grep -q 'xform 1 0 0 4.94065645841247e-324 0 '
+	# the smallest subnormal double, printed by px-dump in the shortest form
+	# that reads back to it
+	px-dump d.pxs | grep -q 'xform 1 0 0 5e-324 0 '
+	python3 -c 'import sys; sys.exit(float("5e-324") != 4.9406564584124654e-324)'
 	# 1e-310 is the subnormal double 9.99999999999997e-311 (48 bits left)
 	px-dump d.pxs | grep -o 'axis [^ ]* [^ ]* [^ ]*' |
 		python3 -c 'import sys; v = sys.stdin.read().split()[1:]; sys.exit(not all(float(x) == 1e-310 for x in v))'
