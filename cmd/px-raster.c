@@ -8,7 +8,7 @@
 #include "render.h"
 
 static const char usage[] =
-	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-j N] [-q] [-v] [FILE]\n"
+	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-ni] [-j N] [-q] [-v] [FILE]\n"
 	"  -x W, -y H  image size (default 640x480; an input raster must match when given)\n"
 	"  -s N        supersample: draw N x N samples per pixel (1 to 16); px-aa, px-encode\n"
 	"              and px-compare reduce them to pixels\n"
@@ -16,6 +16,7 @@ static const char usage[] =
 	"  -i          interlace: draw the even rows, copy each into the odd row below\n"
 	"  -p          pencil test: every object as a white wireframe (wfbw)\n"
 	"  -n          no shadows\n"
+	"  -ni         no texture mipmaps: sample the full image bilinearly\n"
 	"  -j N        threads, 1 to 256 (default: the online cores); the output is the same for every N\n"
 	"  -q          no warnings, no progress\n"
 	"  -v          per-frame statistics on standard error\n"
@@ -23,7 +24,7 @@ static const char usage[] =
 
 struct cmdline {
 	long w, h, threads, samples;
-	int size_given, quiet, verbose, half, interlace, pencil, no_shadows;
+	int size_given, quiet, verbose, half, interlace, pencil, no_shadows, no_mipmap;
 	const char *input;
 };
 
@@ -55,6 +56,8 @@ static void parse(int argc, char **argv, struct cmdline *c)
 			c->pencil = 1;
 		} else if (!strcmp(a, "-n")) {
 			c->no_shadows = 1;
+		} else if (!strcmp(a, "-ni")) {
+			c->no_mipmap = 1;
 		} else if (!strcmp(a, "-j")) {
 			if (i + 1 >= argc)
 				px_die(PX_EXIT_INPUT, "-j needs a number of threads (try -h)");
@@ -136,6 +139,7 @@ int main(int argc, char **argv)
 	o.interlace = c.interlace;
 	o.pencil = c.pencil;
 	o.no_shadows = c.no_shadows;
+	o.no_mipmap = c.no_mipmap;
 	o.threads = (int)c.threads;
 	o.warn = c.quiet ? NULL : say;
 	if (!c.quiet && isatty(2))
@@ -155,8 +159,8 @@ int main(int argc, char **argv)
 		if (c.verbose) {
 			const px_render_stats *s = &state.stats;
 			px_warn("frame %d: %ld objects drawn, %ld culled, %ld passed on; %ld polygons, "
-			        "%ld pixels written, %ld shadowed; %d threads; %.3f s", fr.frame, s->drawn, s->culled,
-			        s->passed, s->polygons, s->pixels, s->shadowed, s->threads, s->seconds);
+			        "%ld pixels written, %ld shadowed; %d threads; %.3f s; %ld textures read", fr.frame, s->drawn,
+			        s->culled, s->passed, s->polygons, s->pixels, s->shadowed, s->threads, s->seconds, s->textures);
 		}
 		if (!w)
 			w = open_output(rd);

@@ -10,6 +10,7 @@
  *   px_texfile_check(tf, mesh, grid, err)           its polygon/vertex/knot/surface
  *                                                   numbers against an object's geometry
  *   px_texfile_free(tf)
+ *   px_texfile_load(path, kind, tf, err)            read and parse a file (dir = its directory)
  *   px_texkind_of(name)                             PX_REF_* by extension (.tex .tes .tsb
  *                                                   .vid .3dt, anything else PX_REF_IMAGE)
  *   px_check_image(path, err)                       the file exists, is readable, not a directory
@@ -47,12 +48,37 @@ typedef struct {
 	px_srcpos pos;
 } px_texcheck;
 
+/* One parsed entry of a texture file, in file order. What the fields hold
+ * depends on the file's kind:
+ *   .tex  poly 0 = the global mapping (corner[0..3] 1-based vertices), else
+ *         the 1-based polygon with how COORD (nuv pairs), AFFINE (3 pairs)
+ *         or CORNER (corner[0..3]); name the image.
+ *   .tes  how CORNER or COORD, corner[] = r1 c1 r2 c2, COORD: uv = u1 v1 u2 v2.
+ *   .tsb  how COORD (coord) or CORNER (repeat), uv = the 4 corner pairs.
+ *   .vid  one entry per frame, name the image (series expanded).
+ *   .3dt  poly 0 = global, else the surface; how PX_SH_SURFACE or
+ *         PX_SH_ATMOSPHERE; name the shader. */
+enum { PX_TEXMAP_COORD = 1, PX_TEXMAP_AFFINE, PX_TEXMAP_CORNER };
+enum { PX_SH_SURFACE = 1, PX_SH_ATMOSPHERE };
+typedef struct {
+	uint32_t poly;
+	int how;
+	uint32_t nuv;
+	double *uv;          /* 2 * nuv */
+	uint32_t corner[4];
+	char *name;          /* image path resolved against the file's directory, or shader name */
+} px_texent;
+
 typedef struct {
 	int kind;            /* PX_REF_TEX, _TES, _TSB, _VID, _3DT */
 	char *path;          /* the file's stored path */
 	uint32_t nchk, capchk;
 	px_texcheck *chk;
 	uint32_t nimages;    /* image files named (and found) */
+	uint32_t nent, capent;
+	px_texent *ent;      /* the parsed content */
+	int repeat;          /* .vid: repeat (else mono) */
+	double scale;        /* .3dt */
 } px_texfile;
 
 int px_texfile_parse(int kind, const char *buf, size_t n, const char *name, const char *dir,
@@ -60,6 +86,9 @@ int px_texfile_parse(int kind, const char *buf, size_t n, const char *name, cons
 /* mesh for a polygon's .tex/.3dt, grid for a spatch's .tes/.3dt; either may be NULL. */
 int px_texfile_check(const px_texfile *tf, const px_mesh *mesh, const px_grid *grid, px_error *err);
 void px_texfile_free(px_texfile *tf);
+/* Read path and parse it as kind (images and names resolve against the
+ * file's directory). Status PX_EXIT_INPUT or PX_EXIT_IO on error. */
+int px_texfile_load(const char *path, int kind, px_texfile *tf, px_error *err);
 int px_texkind_of(const char *name);
 int px_check_image(const char *path, px_error *err);
 

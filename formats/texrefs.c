@@ -77,23 +77,70 @@ static int add_check(ctx *c, int what, uint32_t a, uint32_t b, const px_tok *t)
 	return 1;
 }
 
-/* An image named inside the file: resolved against the file's directory. */
-static int image_at(ctx *c, const px_tok *t, const char *name)
+/* A new zeroed entry at the end of tf->ent; NULL (err set) on overflow. */
+static px_texent *new_ent(ctx *c)
 {
-	char path[PX_MAX_PATH + 1];
-	px_error e;
-	if (!px_path_join(c->dir, name, path, sizeof path))
-		return px_lex_error(c->err, &c->lx, t, "path of '%s' is too long", name);
-	if (!px_check_image(path, &e))
-		return px_lex_error(c->err, &c->lx, t, "cannot open '%s' (%s): %s", name, path, e.msg);
-	c->tf->nimages++;
+	px_texfile *tf = c->tf;
+	if (tf->nent == tf->capent) {
+		uint32_t nc = tf->capent ? tf->capent * 2 : 16;
+		if (nc > (1u << 26)) {
+			px_seterr(c->err, PX_EXIT_INPUT, "%s: too many entries", c->name);
+			return NULL;
+		}
+		px_texent *q = realloc(tf->ent, nc * sizeof *q);
+		if (!q) {
+			px_seterr(c->err, PX_EXIT_IO, "out of memory for %s", c->name);
+			return NULL;
+		}
+		tf->ent = q;
+		tf->capent = nc;
+	}
+	px_texent *e = &tf->ent[tf->nent++];
+	memset(e, 0, sizeof *e);
+	return e;
+}
+
+static int set_name(ctx *c, px_texent *e, const char *name)
+{
+	free(e->name);
+	e->name = strdup(name);
+	if (!e->name) {
+		px_seterr(c->err, PX_EXIT_IO, "out of memory for %s", c->name);
+		return 0;
+	}
 	return 1;
 }
 
-static int image(ctx *c, const char *what)
+static int set_uv(ctx *c, px_texent *e, const double *uv, uint32_t n)
+{
+	e->uv = malloc((size_t)2 * (n ? n : 1) * sizeof *e->uv);
+	if (!e->uv) {
+		px_seterr(c->err, PX_EXIT_IO, "out of memory for %s", c->name);
+		return 0;
+	}
+	memcpy(e->uv, uv, (size_t)2 * n * sizeof *uv);
+	e->nuv = n;
+	return 1;
+}
+
+/* An image named inside the file: resolved against the file's directory,
+ * stored as the name of entry e (when e is not NULL). */
+static int image_at(ctx *c, const px_tok *t, const char *name, px_texent *e)
+{
+	char path[PX_MAX_PATH + 1];
+	px_error er;
+	if (!px_path_join(c->dir, name, path, sizeof path))
+		return px_lex_error(c->err, &c->lx, t, "path of '%s' is too long", name);
+	if (!px_check_image(path, &er))
+		return px_lex_error(c->err, &c->lx, t, "cannot open '%s' (%s): %s", name, path, er.msg);
+	c->tf->nimages++;
+	return e ? set_name(c, e, path) : 1;
+}
+
+static int image(ctx *c, const char *what, px_texent *e)
 {
 	px_tok t;
-	return px_lex_name(&c->lx, what, &t, c->err) && image_at(c, &t, t.text);
+	return px_lex_name(&c->lx, what, &t, c->err) && image_at(c, &t, t.text, e);
 }
 
 /* A whole number in lo..hi, recorded as a check of kind what when what != 0. */
@@ -143,10 +190,16 @@ static int parse_tex(ctx *c)
 	if (!keyword(c, &t, "'mono' or a mapping word"))
 		return 0;
 	if (!px_tok_is(&t, "mono")) {
-		for (int i = 0; i < 4; i++)
+		px_texent *g = new_ent(c);
+		if (!g)
+			return 0;
+		g->how = PX_TEXMAP_CORNER;
+		for (int i = 0; i < 4; i++) {
 			if (!num(c, "a corner vertex", 1, 0x7fffffff, &v, &at) || !add_check(c, PX_CHK_VERT, (uint32_t)v, 0, &at))
 				return 0;
-		if (!image(c, "the mapping"))
+			g->corner[i] = (uint32_t)v;
+		}
+		if (!image(c, "the mapping", g))
 			return 0;
 	}
 	if (!count(c, "the entry count", 4, &n))
@@ -154,39 +207,65 @@ static int parse_tex(ctx *c)
 	for (long e = 0; e < n; e++) {
 		long poly;
 		px_tok pat;
+		px_texent *en = new_ent(c);
+		if (!en)
+			return 0;
 		if (!num(c, "a polygon number", 1, 0x7fffffff, &poly, &pat) ||
 		    !add_check(c, PX_CHK_POLY, (uint32_t)poly, 0, &pat) || !keyword(c, &t, "coord, affine or corner"))
 			return 0;
+		en->poly = (uint32_t)poly;
 		if (px_tok_is(&t, "coord")) {
 			uint32_t k = 0;
 			px_tok nt;
+			double *vals = malloc(2 * PX_MAX_POLY_VERTS * sizeof *vals);
+			if (!vals) {
+				px_seterr(c->err, PX_EXIT_IO, "out of memory for %s", c->name);
+				return 0;
+			}
 			for (;;) {
-				if (!px_lex_peek(&c->lx, &nt, c->err))
+				if (!px_lex_peek(&c->lx, &nt, c->err)) {
+					free(vals);
 					return 0;
+				}
 				double x;
 				int r = px_tok_number(&nt, &x);
-				if (r < 0)
+				if (r < 0) {
+					free(vals);
 					return px_lex_numbers(&c->lx, "coord", 1, &x, c->err);
+				}
 				if (r == 0)
 					break;
 				px_lex_next(&c->lx, &nt, c->err);
-				if (++k > 2 * PX_MAX_POLY_VERTS)
+				if (k >= 2 * PX_MAX_POLY_VERTS) {
+					free(vals);
 					return px_lex_error(c->err, &c->lx, &nt, "too many coord values");
+				}
+				vals[k++] = x;
 			}
+			int ok = 1;
 			if (k % 2)
-				return px_lex_error(c->err, &c->lx, &t, "coord needs u v pairs, found %u numbers", k);
-			if (!add_check(c, PX_CHK_PAIRS, (uint32_t)poly, k / 2, &t))
+				ok = px_lex_error(c->err, &c->lx, &t, "coord needs u v pairs, found %u numbers", k);
+			en->how = PX_TEXMAP_COORD;
+			ok = ok && set_uv(c, en, vals, k / 2);
+			free(vals);
+			if (!ok || !add_check(c, PX_CHK_PAIRS, (uint32_t)poly, k / 2, &t))
 				return 0;
 		} else if (px_tok_is(&t, "affine")) {
 			if (!px_lex_numbers(&c->lx, "affine", 6, uv, c->err))
 				return 0;
+			en->how = PX_TEXMAP_AFFINE;
+			if (!set_uv(c, en, uv, 3))
+				return 0;
 		} else if (px_tok_is(&t, "corner")) {
-			for (int i = 0; i < 4; i++)
+			en->how = PX_TEXMAP_CORNER;
+			for (int i = 0; i < 4; i++) {
 				if (!num(c, "corner", 1, 0x7fffffff, &v, &at) || !add_check(c, PX_CHK_VERT, (uint32_t)v, 0, &at))
 					return 0;
+				en->corner[i] = (uint32_t)v;
+			}
 		} else
 			return px_lex_error(c->err, &c->lx, &t, "expected coord, affine or corner, found '%s'", t.text);
-		if (!image(c, "a texture entry"))
+		if (!image(c, "a texture entry", en))
 			return 0;
 	}
 	return at_end(c);
@@ -201,21 +280,24 @@ static int parse_tes(ctx *c)
 	if (!count(c, "the entry count", 6, &n))
 		return 0;
 	for (long e = 0; e < n; e++) {
-		if (!keyword(c, &t, "CORNER or COORD"))
+		px_texent *en = new_ent(c);
+		if (!en || !keyword(c, &t, "CORNER or COORD"))
 			return 0;
 		int coord = px_tok_is(&t, "coord");
 		if (!coord && !px_tok_is(&t, "corner"))
 			return px_lex_error(c->err, &c->lx, &t, "expected CORNER or COORD, found '%s'", t.text);
+		en->how = coord ? PX_TEXMAP_COORD : PX_TEXMAP_CORNER;
 		px_tok rt;
 		for (int i = 0; i < 4; i++) {
 			if (!num(c, i % 2 ? "a knot column" : "a knot row", 0, 0x7fffffff, &rc[i], i % 2 ? &at : &rt))
 				return 0;
+			en->corner[i] = (uint32_t)rc[i];
 			if (i % 2 && !add_check(c, PX_CHK_KNOT, (uint32_t)rc[i - 1], (uint32_t)rc[i], &rt))
 				return 0;
 		}
-		if (coord && !px_lex_numbers(&c->lx, "COORD", 4, uv, c->err))
+		if (coord && (!px_lex_numbers(&c->lx, "COORD", 4, uv, c->err) || !set_uv(c, en, uv, 2)))
 			return 0;
-		if (!image(c, "a texture entry"))
+		if (!image(c, "a texture entry", en))
 			return 0;
 	}
 	return at_end(c);
@@ -229,10 +311,15 @@ static int parse_tsb(ctx *c)
 	double uv[8];
 	if (!count(c, "the entry count", 10, &n))
 		return 0;
-	for (long e = 0; e < n; e++)
-		if (!keyword(c, &t, "coord or repeat") || !image(c, "a texture entry") ||
-		    !px_lex_numbers(&c->lx, "a texture entry", 8, uv, c->err))
+	for (long e = 0; e < n; e++) {
+		px_texent *en = new_ent(c);
+		if (!en || !keyword(c, &t, "coord or repeat"))
 			return 0;
+		en->how = px_tok_is(&t, "coord") ? PX_TEXMAP_COORD : PX_TEXMAP_CORNER;
+		if (!image(c, "a texture entry", en) || !px_lex_numbers(&c->lx, "a texture entry", 8, uv, c->err) ||
+		    !set_uv(c, en, uv, 4))
+			return 0;
+	}
 	return at_end(c);
 }
 
@@ -250,13 +337,15 @@ static int parse_vid(ctx *c)
 		return 0;
 	if (!px_tok_is(&t, "repeat") && !px_tok_is(&t, "mono"))
 		return px_lex_error(c->err, &c->lx, &t, "expected repeat or mono, found '%s'", t.text);
+	c->tf->repeat = px_tok_is(&t, "repeat");
 	if (!num(c, "the frame count", 1, 100000, &n, &at))
 		return 0;
 	for (long have = 0; have < n;) {
 		if (!keyword(c, &t, "mono or series"))
 			return 0;
 		if (px_tok_is(&t, "mono")) {
-			if (!image(c, "mono"))
+			px_texent *en = new_ent(c);
+			if (!en || !image(c, "mono", en))
 				return 0;
 			have++;
 		} else if (px_tok_is(&t, "series")) {
@@ -271,7 +360,8 @@ static int parse_vid(ctx *c)
 			for (long i = 0; i < k; i++) {
 				char img[PX_LEX_MAX * 2 + 16];
 				snprintf(img, sizeof img, "%s.%05ld.%s", pre.text, a > b ? a - i : a + i, ext.text);
-				if (!image_at(c, &pre, img))
+				px_texent *en = new_ent(c);
+				if (!en || !image_at(c, &pre, img, en))
 					return 0;
 			}
 			have += k;
@@ -282,13 +372,17 @@ static int parse_vid(ctx *c)
 }
 
 /* name KIND: KIND is SURFACE or ATMOSPHERE (only its first letter counts). */
-static int shader_pair(ctx *c)
+static int shader_pair(ctx *c, uint32_t surf)
 {
 	px_tok t;
-	if (!px_lex_name(&c->lx, "a shader", &t, c->err) || !keyword(c, &t, "SURFACE or ATMOSPHERE"))
+	px_texent *en = new_ent(c);
+	if (!en || !px_lex_name(&c->lx, "a shader", &t, c->err) || !set_name(c, en, t.text) ||
+	    !keyword(c, &t, "SURFACE or ATMOSPHERE"))
 		return 0;
 	if (t.text[0] != 's' && t.text[0] != 'S' && t.text[0] != 'a' && t.text[0] != 'A')
 		return px_lex_error(c->err, &c->lx, &t, "expected SURFACE or ATMOSPHERE, found '%s'", t.text);
+	en->poly = surf;
+	en->how = t.text[0] == 'a' || t.text[0] == 'A' ? PX_SH_ATMOSPHERE : PX_SH_SURFACE;
 	return 1;
 }
 
@@ -308,11 +402,12 @@ static int parse_3dt(ctx *c)
 		return 0;
 	if (scale <= 0)
 		return px_lex_error(c->err, &c->lx, &at, "the scale must be > 0, found %s", at.text);
+	c->tf->scale = scale;
 	if (all) {
 		if (!count(c, "the shader count", 2, &k))
 			return 0;
 		for (long i = 0; i < k; i++)
-			if (!shader_pair(c))
+			if (!shader_pair(c, 0))
 				return 0;
 	}
 	if (!count(c, "the surface count", 2, &n))
@@ -322,7 +417,7 @@ static int parse_3dt(ctx *c)
 		    !add_check(c, PX_CHK_SURF, (uint32_t)surf, 0, &at) || !count(c, "the shader count", 2, &k))
 			return 0;
 		for (long i = 0; i < k; i++)
-			if (!shader_pair(c))
+			if (!shader_pair(c, (uint32_t)surf))
 				return 0;
 	}
 	return at_end(c);
@@ -395,8 +490,26 @@ int px_texfile_check(const px_texfile *tf, const px_mesh *mesh, const px_grid *g
 	return 1;
 }
 
+int px_texfile_load(const char *path, int kind, px_texfile *tf, px_error *err)
+{
+	char *buf, dir[PX_MAX_PATH + 1];
+	size_t n;
+	memset(tf, 0, sizeof *tf);
+	if (!px_read_file(path, 1, &buf, &n, err))
+		return 0;
+	px_path_dir(path, dir, sizeof dir);
+	int ok = px_texfile_parse(kind, buf, n, path, dir, tf, err);
+	free(buf);
+	return ok;
+}
+
 void px_texfile_free(px_texfile *tf)
 {
+	for (uint32_t i = 0; i < tf->nent; i++) {
+		free(tf->ent[i].uv);
+		free(tf->ent[i].name);
+	}
+	free(tf->ent);
 	free(tf->path);
 	free(tf->chk);
 	memset(tf, 0, sizeof *tf);

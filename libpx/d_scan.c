@@ -17,6 +17,7 @@
  * never writes depth. ghost clears zwrite, overwrite clears ztest.
  */
 #include <math.h>
+#include <string.h>
 
 #include "render_local.h"
 
@@ -70,6 +71,78 @@ void d_pixel(d_ctx *d, size_t i, float z, const float rgb[3])
 	put(d, i, z, z, rgb[0], rgb[1], rgb[2], d->ambc);
 }
 
+/*
+ * d_tex_color - the lit colour of a textured pixel. In: eye point P, unit
+ * eye normal N, texel (u, v), footprint rho (level-0 texels per pixel).
+ * The texture colour T replaces the surface's KD and KA (KS, SPECN and
+ * LUM stay): col = T amb + ATT dif (T N.L + KS spec) + LUM, amb[] = T amb
+ * + LUM. Returns 0 (nothing drawn) when d->inviso and the level-0 texel
+ * nearest (u, v) is the key colour.
+ */
+int d_tex_color(const d_ctx *d, px_vec3 P, px_vec3 N, double u, double v, double rho, float col[3], float amb[3])
+{
+	if (d->inviso && px_texture_key(d->tex, u, v, d->key))
+		return 0;
+	float T[3];
+	px_texture_sample(d->tex, u, v, rho, T);
+	px_surface s = *d->surf;
+	for (int k = 0; k < 3; k++)
+		s.kd[k] = s.ka[k] = T[k];
+	double cc[3];
+	r_light_eval(d->light, &s, P, N, cc);
+	for (int k = 0; k < 3; k++)
+		col[k] = r_tofloat(cc[k]);
+	r_light_ambient(d->light, &s, amb);
+	return 1;
+}
+
+/*
+ * d_shade_color - a pixel of a surface with 3D shaders, by the steps of
+ * shader.h. In: eye point P, unit eye normal N, local point loc.
+ * Out: col, and amb = KA amb + LUM with the shaded KA (what a shadow leaves).
+ */
+void d_shade_color(const d_ctx *d, px_vec3 P, px_vec3 N, const double loc[3], float col[3], float amb[3])
+{
+	px_shader_param p;
+	memset(&p, 0, sizeof p);
+	double sc = d->sh->scale;
+	for (int k = 0; k < 3; k++)
+		p.in[k] = loc[k] * sc;
+	p.pt[0] = P.x; p.pt[1] = P.y; p.pt[2] = P.z;
+	memcpy(p.xform, d->xf.m, sizeof p.xform);
+	memcpy(p.ixform, d->ixf.m, sizeof p.ixform);
+	p.dist = px_v3_len(P);
+	p.frame = d->frame;
+	p.noise = d->noise;
+	p.normal[0] = N.x; p.normal[1] = N.y; p.normal[2] = N.z;
+	for (int k = 0; k < 3; k++)
+		p.out[k] = d->surf->kd[k];
+	px_shader_run(d->sh, d->surfno, PX_SHADER_SURFACE, &p);
+	px_surface s = *d->surf;
+	for (int k = 0; k < 3; k++)
+		s.kd[k] = s.ka[k] = isfinite(p.out[k]) ? p.out[k] : 0;
+	px_vec3 N2 = px_v3_norm(px_v3(p.normal[0], p.normal[1], p.normal[2]));
+	if (!isfinite(N2.x + N2.y + N2.z))
+		N2 = N;
+	double cc[3];
+	r_light_eval(d->light, &s, P, N2, cc);
+	for (int k = 0; k < 3; k++)
+		p.out[k] = cc[k] + p.add[k];
+	px_shader_run(d->sh, d->surfno, PX_SHADER_ATMOSPHERE, &p);
+	for (int k = 0; k < 3; k++)
+		col[k] = r_tofloat(p.out[k]);
+	r_light_ambient(d->light, &s, amb);
+}
+
+static inline double wrapd(double d, double period)
+{
+	if (d > period / 2)
+		d -= period;
+	else if (d < -period / 2)
+		d += period;
+	return d;
+}
+
 /* The shadow rule at pixel i (row centre yc, column x): the surface seen
  * there lies within z/256 of the shadow plane, measured along the plane's
  * normal, so it takes its ambient-only colour. */
@@ -119,9 +192,12 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 
 	/* plane gradients of q[0] = iz and q[1+k] = a[k] * iz */
 	int na = d->mode == D_COLOR || d->mode == D_PHONG ? 3 : 0;
-	double qa[4], qb[4], qc[4], gx[4], gy[4];
+	int tm = d->mode == D_PHONG || d->mode == D_ALEX ? d->tmap : R_TM_NONE;
+	if (tm)
+		na = 6;
+	double qa[1 + R_MAXATTR], qb[1 + R_MAXATTR], qc[1 + R_MAXATTR], gx[1 + R_MAXATTR], gy[1 + R_MAXATTR];
 	qa[0] = a->iz; qb[0] = b->iz; qc[0] = c->iz;
-	float lo[4], hi[4];
+	float lo[1 + R_MAXATTR], hi[1 + R_MAXATTR];
 	for (int k = 0; k < na; k++) {
 		qa[1 + k] = a->a[k] * a->iz;
 		qb[1 + k] = b->a[k] * b->iz;
@@ -143,7 +219,7 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 		gx[k] = (fb * cay - fc * bay) / area;
 		gy[k] = (bax * fc - cax * fb) / area;
 	}
-	float fgx[4];
+	float fgx[1 + R_MAXATTR];
 	for (int k = 0; k <= na; k++)
 		fgx[k] = (float)gx[k];
 	/* raycast: the eye-space plane n . p = pd of the triangle */
@@ -189,7 +265,7 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 		if (!(xs < xe))
 			continue;
 		int x0 = (int)xs, x1 = (int)xe;
-		float q0[4];
+		float q0[1 + R_MAXATTR];
 		for (int k = 0; k <= na; k++)
 			q0[k] = (float)(qa[k] + gx[k] * (x0 + 0.5 - a->x) + gy[k] * (yc - a->y));
 		size_t row = (size_t)y * (size_t)w;
@@ -233,6 +309,44 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 					N = px_v3_norm(N);
 				}
 				px_vec3 P = px_v3((x + 0.5 - d->cx) * invS * z, ry * z, z);
+				if (tm == R_TM_SHADE) {
+					double Q = q0[0] + fgx[0] * i, loc[3];
+					for (int k = 0; k < 3; k++)
+						loc[k] = clampf((float)((q0[4 + k] + fgx[4 + k] * i) / Q), lo[4 + k], hi[4 + k]);
+					float amb[3];
+					d_shade_color(d, P, N, loc, col, amb);
+					put(d, pi, z, z, col[0], col[1], col[2], amb);
+					continue;
+				}
+				if (tm) {
+					/* texture attributes here, one pixel right and one down */
+					double Q = q0[0] + fgx[0] * i, t0[3], tx[3], ty[3];
+					for (int k = 0; k < 3; k++) {
+						double qk = q0[4 + k] + fgx[4 + k] * i;
+						t0[k] = clampf((float)(qk / Q), lo[4 + k], hi[4 + k]);
+						tx[k] = (qk + gx[4 + k]) / (Q + gx[0]);
+						ty[k] = (qk + gy[4 + k]) / (Q + gy[0]);
+					}
+					double uv[2], ux[2], uy[2];
+					if (tm == R_TM_UV) {
+						uv[0] = t0[0]; uv[1] = t0[1];
+						ux[0] = tx[0]; ux[1] = tx[1];
+						uy[0] = ty[0]; uy[1] = ty[1];
+					} else {
+						r_tex_quad_uv(d->quadric, d->qa, d->tex, t0, uv);
+						r_tex_quad_uv(d->quadric, d->qa, d->tex, tx, ux);
+						r_tex_quad_uv(d->quadric, d->qa, d->tex, ty, uy);
+					}
+					double W = d->tex->w;
+					double dux = wrapd(ux[0] - uv[0], W), dvx = ux[1] - uv[1];
+					double duy = wrapd(uy[0] - uv[0], W), dvy = uy[1] - uv[1];
+					double rho = fmax(hypot(dux, dvx), hypot(duy, dvy));
+					float amb[3];
+					if (!d_tex_color(d, P, N, uv[0], uv[1], rho, col, amb))
+						continue;
+					put(d, pi, z, z, col[0], col[1], col[2], amb);
+					continue;
+				}
 				double cc[3];
 				r_light_eval(d->light, d->surf, P, N, cc);
 				col[0] = r_tofloat(cc[0]);

@@ -214,6 +214,25 @@ int r_draw_geom(r_ctx *rc, const r_item *it, const r_geom *g, int pass)
 		        : shade == PX_SHADE_PHONG || shade == PX_SHADE_RSOLID ? D_PHONG
 		        : shade == PX_SHADE_ALEX ? D_ALEX : D_FLAT;
 	}
+	/* textured: lit per pixel (flat, constant, alex with the face normal;
+	 * gouraud, phong, rsolid with interpolated normals) */
+	int tm = pass == R_P_DRAW && shade != PX_SHADE_BW && shade != PX_SHADE_IRRADIANT ? it->tmap : R_TM_NONE;
+	if (tm) {
+		d->mode = na ? D_PHONG : D_ALEX;
+		na = 6;
+		d->quadric = it->quadric;
+		memcpy(d->qa, it->qa, sizeof d->qa);
+		d->tex = it->tex;
+		d->inviso = it->inviso;
+		memcpy(d->key, it->key, sizeof d->key);
+		d->sh = it->sh;
+		d->noise = it->noise;
+		d->frame = it->frame;
+		d->xf = E;
+		if (!px_m4_invert(&E, &d->ixf))
+			d->ixf = px_m4_identity();
+	}
+	d->tmap = tm;
 	for (uint32_t p = 0; p < g->npolys; p++) {
 		uint32_t n = g->count[p], s = g->start[p];
 		unsigned all = 0x1f, any = 0;
@@ -249,10 +268,22 @@ int r_draw_geom(r_ctx *rc, const r_item *it, const r_geom *g, int pass)
 		d->surf = surf;
 		d->fn = fn;
 		r_cvert *cv = rc->cv[0];
+		if (tm == R_TM_UV) {
+			d->tex = it->ptex[p];
+			d->tmap = d->tex ? R_TM_UV : R_TM_NONE;
+		}
+		d->surfno = g->side ? g->side[p] : it->o.prim == PX_POLYGON ? p + 1 : 1;
 		for (uint32_t k = 0; k < n; k++) {
 			const double *e = rc->eyev + 3 * (size_t)g->idx[s + k];
 			memcpy(cv[k].p, e, sizeof cv[k].p);
-			if (na) {
+			if (tm == R_TM_UV) {
+				cv[k].a[3] = it->cuv[2 * (size_t)(s + k)];
+				cv[k].a[4] = it->cuv[2 * (size_t)(s + k) + 1];
+				cv[k].a[5] = 0;
+			} else if (tm == R_TM_QUAD || tm == R_TM_SHADE) {
+				memcpy(cv[k].a + 3, g->verts + 3 * (size_t)g->idx[s + k], 3 * sizeof(double));
+			}
+			if (na && d->mode != D_ALEX) {
 				const float *vn = g->cnorm ? g->cnorm + 3 * (size_t)(s + k) : g->vnorm + 3 * (size_t)g->idx[s + k];
 				px_vec3 N = px_v3_scale(xform_normal(nm, vn), flip);
 				if (d->mode == D_PHONG) {

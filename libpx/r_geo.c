@@ -51,6 +51,8 @@ void r_geom_free(r_geom *g)
 	free(g->os);
 	free(g->oi);
 	free(g->oside);
+	free(g->oknot);
+	g->oknot = NULL;
 	g->ov = NULL;
 	g->ovn = g->ofn = NULL;
 	g->oc = g->os = g->oi = g->oside = NULL;
@@ -315,7 +317,9 @@ static double cr_curv(const px_mat4 *M, const double *p0, const double *p1, cons
  * there) and leave no cracks; all shrink together if the object would
  * pass R_MAX_TESS_POLYS. Vertex normals are analytic, S_v x S_u (u along a
  * row, v down the columns), so the front faces a viewer who sees the top
- * row at the top and the first column on the left. Out: owned g, two-sided.
+ * row at the top and the first column on the left. Out: owned g, two-sided,
+ * with g->oknot the knot coordinates of every vertex (patch (i, j) spans
+ * rows i+1..i+2 and columns j+1..j+2 of the grid).
  */
 int r_spatch_tess(const px_grid *gr, const r_camera *cam, const px_mat4 *M, int fine, r_geom *g)
 {
@@ -393,7 +397,8 @@ int r_spatch_tess(const px_grid *gr, const r_camera *cam, const px_mat4 *M, int 
 		nv += (size_t)(nu[pi] + 1) * (nvv[pi] + 1);
 		np += 2 * (size_t)nu[pi] * nvv[pi];
 	}
-	if (!r_geom_alloc(g, nv, np, 3 * np, 1)) {
+	if (!r_geom_alloc(g, nv, np, 3 * np, 1) || !(g->oknot = malloc(2 * sizeof(float) * (nv ? nv : 1)))) {
+		r_geom_free(g);
 		free(nu);
 		return 0;
 	}
@@ -420,6 +425,8 @@ int r_spatch_tess(const px_grid *gr, const r_camera *cam, const px_mat4 *M, int 
 							}
 						}
 					px_vec3 N = px_v3_cross(px_v3(Sv[0], Sv[1], Sv[2]), px_v3(Su[0], Su[1], Su[2]));
+					g->oknot[2 * v] = (float)(i + 1 + (double)b / mv);
+					g->oknot[2 * v + 1] = (float)(j + 1 + (double)a / mu);
 					set_vert(g, v++, S[0], S[1], S[2], N);
 				}
 			}
@@ -672,6 +679,58 @@ static const px_surface ray_default = { { 1, 1, 1 }, { 1, 1, 1 }, { 0, 0, 0 }, 1
  * (nearest hit beyond the near plane), and is lit there with the exact
  * normal (bw: black; irradiant: LUM, unlit). The eye depth of the hit is the pixel's z.
  */
+/* The texture colour of a ray hit: local hit o + t dl with local normal
+ * nl; the footprint from the neighbouring pixels' rays meeting the
+ * tangent plane there. 0 when colour-keyed away. */
+static int ray_tex(r_ctx *rc, const r_item *it, const px_surface *s, const double o[3], const double dl[3], double t,
+                   const double nl[3], px_vec3 P, px_vec3 N, float col[3], float amb[3])
+{
+	d_ctx *d = &rc->d;
+	const px_mat4 *I = &it->Einv;
+	double p[3], uv[2], un[2][2];
+	for (int k = 0; k < 3; k++)
+		p[k] = o[k] + t * dl[k];
+	r_tex_quad_uv(it->quadric, it->qa, it->tex, p, uv);
+	double inv = 1 / rc->cam->S;
+	for (int n = 0; n < 2; n++) {
+		double d2[3], q[3];
+		for (int k = 0; k < 3; k++)
+			d2[k] = dl[k] + (n == 0 ? I->m[k][0] * inv : -I->m[k][1] * inv);
+		double den = d2[0] * nl[0] + d2[1] * nl[1] + d2[2] * nl[2];
+		double num = (p[0] - o[0]) * nl[0] + (p[1] - o[1]) * nl[1] + (p[2] - o[2]) * nl[2];
+		double s2 = fabs(den) > 1e-300 ? num / den : t;
+		if (!isfinite(s2))
+			s2 = t;
+		for (int k = 0; k < 3; k++)
+			q[k] = o[k] + s2 * d2[k];
+		r_tex_quad_uv(it->quadric, it->qa, it->tex, q, un[n]);
+	}
+	double W = it->tex->w, rho = 0;
+	for (int n = 0; n < 2; n++) {
+		double du = un[n][0] - uv[0], dv = un[n][1] - uv[1];
+		if (du > W / 2)
+			du -= W;
+		else if (du < -W / 2)
+			du += W;
+		rho = fmax(rho, hypot(du, dv));
+	}
+	d->tex = it->tex;
+	d->inviso = it->inviso;
+	memcpy(d->key, it->key, sizeof d->key);
+	d->surf = s;
+	return d_tex_color(d, P, N, uv[0], uv[1], rho, col, amb);
+}
+
+/* d_pixel with a per-pixel ambient-only colour. */
+static void put_tex(d_ctx *d, size_t i, float z, const float col[3], const float amb[3])
+{
+	float keep[3];
+	memcpy(keep, d->ambc, sizeof keep);
+	memcpy(d->ambc, amb, sizeof keep);
+	d_pixel(d, i, z, col);
+	memcpy(d->ambc, keep, sizeof keep);
+}
+
 void r_ray_draw(r_ctx *rc, const r_item *it)
 {
 	d_ctx *d = &rc->d;
@@ -714,6 +773,30 @@ void r_ray_draw(r_ctx *rc, const r_item *it)
 				px_vec3 P = px_v3(rx * t, ry * t, t);
 				if (px_v3_dot(N, P) > 0)
 					N = px_v3_scale(N, -1);
+				if (it->tmap == R_TM_SHADE) {
+					float tamb[3];
+					double loc[3];
+					for (int k = 0; k < 3; k++)
+						loc[k] = o[k] + t * dl[k];
+					d->sh = it->sh;
+					d->noise = it->noise;
+					d->frame = it->frame;
+					d->surfno = 1;
+					d->ixf = it->Einv;
+					if (!px_m4_invert(&it->Einv, &d->xf))
+						d->xf = px_m4_identity();
+					d->surf = s;
+					d_shade_color(d, P, N, loc, col, tamb);
+					put_tex(d, i, z, col, tamb);
+					continue;
+				}
+				if (it->tmap == R_TM_QUAD) {
+					float tamb[3];
+					if (!ray_tex(rc, it, s, o, dl, t, nl, P, N, col, tamb))
+						continue;
+					put_tex(d, i, z, col, tamb);
+					continue;
+				}
 				double c[3];
 				r_light_eval(&it->light, s, P, N, c);
 				for (int k = 0; k < 3; k++)

@@ -144,6 +144,8 @@ static int rendered_here(int prim)
 	}
 }
 
+static void item_free(r_item *it);
+
 /* ---- preparing one object ---- */
 
 typedef struct {
@@ -428,6 +430,16 @@ static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culle
 				OOM("for a shadow");
 		}
 	}
+	if (!out && it->kind > 0 && (o->tex2d || o->tex3d)) {
+		const px_mesh *m = o->prim == PX_POLYGON ? px_defs_mesh(pp->defs, o->mesh) : NULL;
+		const px_grid *gr = o->prim == PX_SPATCH ? px_defs_grid(pp->defs, o->mesh) : NULL;
+		px_error e;
+		if (!r_tex_prepare(pp->st, pp->opt->no_mipmap, pp->defs, fr->frame, m, gr, it, &e)) {
+			px_seterr(err, e.status ? e.status : PX_EXIT_INPUT, "frame %d: record %d: %s", fr->frame, i + 1, e.msg);
+			item_free(it);
+			return 0;
+		}
+	}
 	if (out) {
 		*culled = 1;
 		if (!it->sg.npolys && !it->has_sp)
@@ -440,6 +452,10 @@ static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culle
 
 static void item_free(r_item *it)
 {
+	free(it->ptex);
+	free(it->cuv);
+	it->ptex = NULL;
+	it->cuv = NULL;
 	r_geom_free(&it->g);
 	free(it->sg.ov);
 	it->sg.ov = NULL;
@@ -809,6 +825,7 @@ int px_render_frame(const px_render_opts *opt, px_defs *defs, px_frame *fr, px_r
 		fr->n = j;
 	}
 	free(used);
+	st->stats.textures = r_tex_loads(st);
 	if (st == &local)
 		px_render_state_free(&local);
 	st->stats.seconds = now() - t0;

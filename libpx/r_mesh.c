@@ -34,6 +34,7 @@ struct px_render_cache *r_cache_get(px_render_state *st)
 void px_render_state_free(px_render_state *s)
 {
 	struct px_render_cache *c = s->cache;
+	r_tex_state_free(s);
 	if (!c)
 		return;
 	for (uint32_t i = 0; i < c->cap; i++)

@@ -36,10 +36,12 @@ typedef struct {
 	long pixels;      /* pixels written (depth test passed) */
 	long shadowed;    /* pixels darkened by shadows */
 	int threads;      /* bands the frame was split into */
+	long textures;    /* texture images read so far in the run (each once) */
 	double seconds;   /* wall time of px_render_frame */
 } px_render_stats;
 
 struct px_render_cache;
+struct r_texstate;
 
 /* What the renderer keeps across frames: one-time warnings already given,
  * per-mesh data (bounds, normals), the last frame's statistics. Start it
@@ -47,6 +49,7 @@ struct px_render_cache;
 typedef struct {
 	unsigned warned;
 	struct px_render_cache *cache;
+	struct r_texstate *tex;     /* textures and texture files, loaded once per run */
 	px_render_stats stats;
 } px_render_state;
 
@@ -59,6 +62,7 @@ typedef struct {
 	int pencil;                 /* -p: every object as wfbw, no shadows, no corona */
 	int no_shadows;             /* -n */
 	int threads;                /* -j: bands drawn in parallel; 0 = online cores */
+	int no_mipmap;              /* -ni: textures sampled bilinearly from the full image only */
 	/* warnings (one-time ones at most once per state); NULL = silent */
 	void (*warn)(void *ctx, const char *msg);
 	void *warn_ctx;

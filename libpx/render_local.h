@@ -31,6 +31,11 @@
  *   r_put3(f, v)                      a vector as 3 finite floats
  *   r_cache_get(state)                per-mesh data kept across frames
  *   r_reserve(&p, &cap, n, size)      grow a scratch array
+ *   r_tex_prepare(st, nomip, defs, frame, mesh, grid, it, err)  an item's 2D texture, loaded lazily
+ *   r_tex_quad_uv(quadric, qa, tex, p, uv)  texel u, v of a quadric's local point
+ *   r_tex_corner_uv(P, V, w, h, uv)   texel u, v of V for a quad of corners P[4]
+ *   r_tex_shade(d, s, P, N, u, v, rho, ...)  textured lighting of one pixel
+ *   r_tex_state_free(st) / r_tex_loads(st)  free; images read so far
  *
  * Driver (screen space: pixels, (0,0) the top-left corner, pixel centres at
  * half-integers, iz = 1/z; only rows y0 <= y < y1 of the band are touched):
@@ -38,6 +43,8 @@
  *   d_line(d, a, b)                   1-pixel line, colour a->a[0..2] .. b->a[0..2]
  *   d_point(d, x, y, iz, rgb)         one pixel (particles, dots)
  *   d_pixel(d, i, z, rgb)             one shaded pixel through the depth/transparency rules
+ *   d_tex_color(d, P, N, u, v, rho, col, amb)  textured lighting; 0 for a colour-keyed texel
+ *   d_shade_color(d, P, N, loc, col, amb)  3D shaders around the lighting (shader.h steps)
  */
 #ifndef PX_RENDER_LOCAL_H
 #define PX_RENDER_LOCAL_H
@@ -47,6 +54,8 @@
 #include <stdint.h>
 
 #include "render.h"
+#include "shader.h"
+#include "texture.h"
 #include "vec.h"
 
 #define R_MAXATTR 6
@@ -96,6 +105,7 @@ typedef struct {
 } d_vert;
 
 enum { D_FLAT, D_COLOR, D_PHONG, D_ALEX, D_SHADOW };
+enum { R_TM_NONE, R_TM_UV, R_TM_QUAD, R_TM_SHADE };
 
 typedef struct {
 	int w, h;
@@ -113,6 +123,21 @@ typedef struct {
 	double line_bias;             /* lines test z * line_bias < zbuf */
 	const r_light *light;         /* D_PHONG, D_ALEX */
 	const px_surface *surf;       /* D_PHONG, D_ALEX */
+	/* 2D texture (d->tmap != R_TM_NONE; modes D_PHONG or D_ALEX only):
+	 * R_TM_UV: a[3], a[4] are texel u, v; R_TM_QUAD: a[3..5] the local
+	 * point of the quadric d->quadric (semi-axes / radii d->qa). */
+	int tmap;
+	const px_texture *tex;
+	int quadric;
+	double qa[3];
+	int inviso;                   /* colour-keyed texels are not drawn */
+	unsigned char key[3];
+	/* R_TM_SHADE: a[3..5] the local point; shaders of surface d->surfno */
+	const px_shader_script *sh;
+	const px_noise *noise;
+	uint32_t surfno;
+	int frame;
+	px_mat4 xf, ixf;              /* local -> eye, eye -> local */
 	px_vec3 fn;                   /* D_ALEX: eye-space unit face normal */
 	double splane[4];             /* D_SHADOW: eye-space plane, unit normal */
 	double S, cx, cy;             /* screen -> eye */
@@ -135,6 +160,7 @@ typedef struct {
 	double *ov;
 	float *ofn, *ovn;
 	uint32_t *oc, *os, *oi, *oside;
+	float *oknot;                 /* spatch: 2 per vertex, its (row, col) knot coordinates, or NULL */
 } r_geom;
 
 enum { R_K_GEOM = 1, R_K_RAY, R_K_LINE, R_K_POINT };
@@ -168,6 +194,19 @@ typedef struct {
 	int corona;
 	double cen[3], ri, ro;
 	float lum[3];
+	/* 2D texture: R_TM_QUAD one image by the quadric rule; R_TM_UV per
+	 * polygon images (ptex, NULL = untextured) and per-corner uv (2 per
+	 * index of g, level-0 texels); owned by the item */
+	int tmap;
+	const px_texture *tex;
+	const px_texture **ptex;
+	float *cuv;
+	int inviso;
+	unsigned char key[3];
+	/* 3D shaders (tmap R_TM_SHADE), owned by the run's texture state */
+	const px_shader_script *sh;
+	const px_noise *noise;
+	int frame;
 } r_item;
 
 typedef struct {
@@ -235,10 +274,19 @@ void r_normal_matrix(const px_mat4 *E, double n[3][3]);
 void r_put3(float *f, px_vec3 v);
 px_vec3 r_front_newell(const double *verts, const uint32_t *idx, uint32_t s, uint32_t n);
 
+int r_tex_prepare(px_render_state *st, int no_mipmap, const px_defs *defs, int frame, const px_mesh *mesh,
+                  const px_grid *grid, r_item *it, px_error *err);
+void r_tex_quad_uv(int quadric, const double qa[3], const px_texture *t, const double p[3], double uv[2]);
+void r_tex_corner_uv(const double P[4][3], const double V[3], int w, int h, double uv[2]);
+void r_tex_state_free(px_render_state *st);
+long r_tex_loads(const px_render_state *st);
+
 void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2);
 void d_line(d_ctx *d, const d_vert *a, const d_vert *b);
 void d_point(d_ctx *d, double x, double y, double iz, const float rgb[3]);
 void d_pixel(d_ctx *d, size_t i, float z, const float rgb[3]);
+int d_tex_color(const d_ctx *d, px_vec3 P, px_vec3 N, double u, double v, double rho, float col[3], float amb[3]);
+void d_shade_color(const d_ctx *d, px_vec3 P, px_vec3 N, const double loc[3], float col[3], float amb[3]);
 
 /* A double as a finite float (NaN -> 0, beyond the range -> +-FLT_MAX). */
 static inline float r_tofloat(double v)
