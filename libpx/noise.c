@@ -142,3 +142,24 @@ double px_turbulence(const px_noise *n, double x, double y, double z, int octave
 	}
 	return s;
 }
+
+double px_fbm(const px_noise *n, double x, double y, double z, double H, double lacunarity, double octaves)
+{
+	if (!isfinite(H) || !isfinite(lacunarity) || !isfinite(octaves))
+		return 0;
+	if (octaves > 128)
+		octaves = 128;
+	if (lacunarity < 1.0001)
+		lacunarity = 1.0001;
+	double s = 0, f = 1, w = 1, k = pow(lacunarity, -H);
+	int i = 0;
+	for (; i + 1 <= octaves; i++) {
+		s += px_noise3(n, x * f, y * f, z * f) * w;
+		f *= lacunarity;
+		w *= k;
+	}
+	double rem = octaves - i;
+	if (rem > 0)
+		s += rem * px_noise3(n, x * f, y * f, z * f) * w;
+	return s;
+}

@@ -83,6 +83,9 @@ typedef struct {
 const px_shader_def *px_shader_lookup(const char *name);
 int px_shader_register(const px_shader_def *def);
 const px_shader_def *px_shader_builtins(void);
+/* The tables merged by px_shader_builtins, NULL-name ended. */
+extern const px_shader_def px_shaders_material[];   /* shaders_material.c */
+extern const px_shader_def px_shaders_atmosphere[]; /* shaders_atmos.c */
 /* tf is a px_texfile (formats/scenefiles.h) of kind PX_REF_3DT. */
 int px_shader_script_build(const void *tf, px_shader_script *s, px_error *err);
 void px_shader_script_free(px_shader_script *s);

@@ -4,6 +4,7 @@
  * adds to what it finds. Constants are given where they are used.
  */
 #include <math.h>
+#include <pthread.h>
 
 #include "shader.h"
 
@@ -87,7 +88,22 @@ static const px_shader_def builtins[] = {
 	{ NULL, 0, NULL, NULL, NULL }
 };
 
+/* The built-in table: these five, then shaders_material.c's, then
+ * shaders_atmos.c's, merged once into one NULL-name-ended table. */
+static px_shader_def merged[256];
+static pthread_once_t merged_once = PTHREAD_ONCE_INIT;
+
+static void merge(void)
+{
+	const px_shader_def *tab[] = { builtins, px_shaders_material, px_shaders_atmosphere };
+	size_t n = 0;
+	for (size_t t = 0; t < sizeof tab / sizeof tab[0]; t++)
+		for (const px_shader_def *d = tab[t]; d->name && n + 1 < sizeof merged / sizeof merged[0]; d++)
+			merged[n++] = *d;
+}
+
 const px_shader_def *px_shader_builtins(void)
 {
-	return builtins;
+	pthread_once(&merged_once, merge);
+	return merged;
 }

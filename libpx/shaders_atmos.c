@@ -1,0 +1,11 @@
+/*
+ * shaders_atmos.c - built-in atmosphere shaders (px-shaders(5) lists them).
+ * Every shader follows shader.h's modification rule.
+ */
+#include <math.h>
+
+#include "shader.h"
+
+const px_shader_def px_shaders_atmosphere[] = {
+	{ NULL, 0, NULL, NULL, NULL }
+};
