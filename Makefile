@@ -75,6 +75,9 @@ $(LIBPX): $(LIB_OBJ)
 # model import lives in its own process (LIBRARIES.md): only convert links assimp
 $(BIN)/convert: LDLIBS += $(shell pkg-config --libs assimp 2>/dev/null || echo -lassimp)
 
+# shader libraries (px-raster -S) call the noise functions from the executable
+$(BIN)/px-raster: LDFLAGS += -rdynamic
+
 $(BIN)/%: $(O)/cmd/%.o $(LIBPX)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(LIBPX) $(LDLIBS)
@@ -122,19 +125,25 @@ tradeoff: $(PROGS)
 
 MAN1 := $(wildcard man/man1/*.1)
 MAN5 := $(wildcard man/man5/*.5)
+# what a shader library includes (px-shaders(5)): shader.h and the headers it includes
+PLUGIN_H := libpx/shader.h libpx/noise.h libpx/error.h
 install: $(PROGS)
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5 \
+		$(DESTDIR)$(PREFIX)/include/pixcon
 	for p in $(PROGS); do n=$$(basename $$p); [ "$$n" = convert ] && n=px-convert; \
 		install -m 755 $$p $(DESTDIR)$(PREFIX)/bin/$$n; done
 	for m in $(MAN1); do n=$$(basename $$m); [ "$$n" = convert.1 ] && n=px-convert.1; \
 		install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man1/$$n; done
 	for m in $(MAN5); do install -m 644 $$m $(DESTDIR)$(PREFIX)/share/man/man5/; done
+	install -m 644 $(PLUGIN_H) $(DESTDIR)$(PREFIX)/include/pixcon/
 
 uninstall:
 	for p in $(PROGS); do n=$$(basename $$p); [ "$$n" = convert ] && n=px-convert; \
 		rm -f $(DESTDIR)$(PREFIX)/bin/$$n; done
 	for m in $(MAN1) $(MAN5); do n=$$(basename $$m); [ "$$n" = convert.1 ] && n=px-convert.1; \
 		rm -f $(DESTDIR)$(PREFIX)/share/man/$$(basename $$(dirname $$m))/$$n; done
+	for h in $(PLUGIN_H); do rm -f $(DESTDIR)$(PREFIX)/include/pixcon/$$(basename $$h); done
+	rmdir $(DESTDIR)$(PREFIX)/include/pixcon 2>/dev/null || true
 
 clean:
 	rm -rf build bin examples/out

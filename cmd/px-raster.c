@@ -6,9 +6,10 @@
 
 #include "cli.h"
 #include "render.h"
+#include "shaderlib.h"
 
 static const char usage[] =
-	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-ni] [-j N] [-q] [-v] [FILE]\n"
+	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-ni] [-j N] [-S LIB]... [-L] [-q] [-v] [FILE]\n"
 	"  -x W, -y H  image size (default 640x480; an input raster must match when given)\n"
 	"  -s N        supersample: draw N x N samples per pixel (1 to 16); px-aa, px-encode\n"
 	"              and px-compare reduce them to pixels\n"
@@ -17,15 +18,24 @@ static const char usage[] =
 	"  -p          pencil test: every object as a white wireframe (wfbw)\n"
 	"  -n          no shadows\n"
 	"  -ni         no texture mipmaps: sample the full image bilinearly\n"
+	"  -S LIB      load the shared library of shaders LIB (repeatable; a later one wins a\n"
+	"              name); see px-shaders(5)\n"
+	"  -L          list the shaders available (built in and from the -S before it):\n"
+	"              NAME<tab>surface|atmosphere<tab>ABOUT, then exit\n"
 	"  -j N        threads, 1 to 256 (default: the online cores); the output is the same for every N\n"
 	"  -q          no warnings, no progress\n"
 	"  -v          per-frame statistics on standard error\n"
 	"  FILE        scene stream to render (default or -: standard input)";
 
+#define MAXLIBS 64
+
 struct cmdline {
 	long w, h, threads, samples;
 	int size_given, quiet, verbose, half, interlace, pencil, no_shadows, no_mipmap;
 	const char *input;
+	const char *lib[MAXLIBS]; /* -S, in order */
+	int nlib;
+	int list;                 /* -L: 1 + the number of -S before it; 0 without -L */
 };
 
 static void parse(int argc, char **argv, struct cmdline *c)
@@ -63,6 +73,15 @@ static void parse(int argc, char **argv, struct cmdline *c)
 				px_die(PX_EXIT_INPUT, "-j needs a number of threads (try -h)");
 			if (!px_parse_int(argv[++i], 1, 256, &c->threads))
 				px_die(PX_EXIT_INPUT, "-j '%s': expected a whole number from 1 to 256", argv[i]);
+		} else if (!strcmp(a, "-S")) {
+			if (i + 1 >= argc || !argv[i + 1][0])
+				px_die(PX_EXIT_INPUT, "-S needs a shader library file (try -h)");
+			if (c->nlib >= MAXLIBS)
+				px_die(PX_EXIT_INPUT, "more than %d -S shader libraries", MAXLIBS);
+			c->lib[c->nlib++] = argv[++i];
+		} else if (!strcmp(a, "-L")) {
+			if (!c->list)
+				c->list = 1 + c->nlib;
 		} else if (!strcmp(a, "-q")) {
 			c->quiet = 1;
 		} else if (!strcmp(a, "-v")) {
@@ -79,6 +98,26 @@ static void parse(int argc, char **argv, struct cmdline *c)
 	if (c->w * ss > 32768 || c->h * ss > 32768 || c->w * c->h * ss * ss > (1L << 27))
 		px_die(PX_EXIT_INPUT, "image size %ldx%ld with %ldx%ld samples is too large (at most %ld samples in all, 32768 a side)",
 		       c->w, c->h, ss, ss, 1L << 27);
+}
+
+/* Load the first n -S libraries in order (a later one wins a name). */
+static void load_libs(const struct cmdline *c, int n)
+{
+	px_error err = { 0 };
+	for (int i = 0; i < n; i++)
+		if (!px_shader_library_load(c->lib[i], &err))
+			px_die_err(&err);
+}
+
+/* -L: one line per available shader, NAME<tab>KIND<tab>ABOUT. */
+static void list_shaders(void)
+{
+	static const px_shader_def *sh[2 * PX_SHADER_MAX];
+	int n = px_shader_available(sh, 2 * PX_SHADER_MAX);
+	for (int i = 0; i < n && i < 2 * PX_SHADER_MAX; i++)
+		printf("%s\t%s\t%s\n", sh[i]->name, sh[i]->kind == PX_SHADER_ATMOSPHERE ? "atmosphere" : "surface",
+		       sh[i]->about ? sh[i]->about : "");
+	px_finish_stdout();
 }
 
 static void say(void *ctx, const char *msg)
@@ -123,6 +162,12 @@ int main(int argc, char **argv)
 	px_error err = { 0 };
 	px_cli_init(argc, argv, "px-raster");
 	parse(argc, argv, &c);
+	if (c.list) {
+		load_libs(&c, c.list - 1);
+		list_shaders();
+		return PX_EXIT_OK;
+	}
+	load_libs(&c, c.nlib);
 
 	px_reader *rd = px_reader_open(c.input, &err);
 	if (!rd)

@@ -7,7 +7,7 @@
 #include "scenefiles.h"
 #include "shader.h"
 
-#define MAXSHADERS 256
+#define MAXSHADERS PX_SHADER_MAX
 
 static const px_shader_def *extra[MAXSHADERS];
 static int nextra;
@@ -49,6 +49,11 @@ int px_shader_register(const px_shader_def *def)
 		return 0;
 	extra[nextra++] = def;
 	return 1;
+}
+
+const px_shader_def *px_shader_registered(int i)
+{
+	return i >= 0 && i < nextra ? extra[i] : NULL;
 }
 
 void px_shader_script_free(px_shader_script *s)

@@ -6,6 +6,7 @@
  *   px_shader_lookup(name)                the registered shader of that name, or NULL
  *   px_shader_register(def)               add (or replace) a shader; 0 when the table is full
  *   px_shader_builtins()                  the built-in table (shaders_builtin.c), NULL-name ended
+ *   px_shader_registered(i)               the i-th registered shader (from 0, registration order), or NULL
  *   px_shader_script_build(tf, s, err)    a parsed .3dt -> shaders resolved by name
  *   px_shader_script_free(s)
  *   px_shader_surface(s, surf, &n)        surface surf's own list (NULL, n = 0: none)
@@ -35,6 +36,15 @@
 
 enum { PX_SHADER_SURFACE = 1, PX_SHADER_ATMOSPHERE = 2 };
 
+/* Shader libraries (shaderlib.h, px-shaders(5)): a shared object exports
+ * PX_SHADER_ENTRY, a px_shader_entry_fn that stores PX_SHADER_ABI in *abi
+ * and returns its NULL-name-ended table. PX_SHADER_ABI changes whenever
+ * px_shader_param, px_shader_def or the noise.h functions change. At most
+ * PX_SHADER_MAX shaders are registered in all. */
+#define PX_SHADER_ABI 1
+#define PX_SHADER_ENTRY "pixcon_shaders"
+#define PX_SHADER_MAX 256
+
 typedef struct px_shader_param {
 	/* IN: do not change */
 	double in[3];          /* point in local coordinates, times the .3dt scale */
@@ -61,6 +71,8 @@ typedef struct {
 	const char *about;     /* one line for px-shaders(5) */
 } px_shader_def;
 
+typedef const px_shader_def *(*px_shader_entry_fn)(int *abi);
+
 typedef struct {
 	const px_shader_def *def;
 	int kind;              /* how the .3dt applies it */
@@ -83,6 +95,7 @@ typedef struct {
 const px_shader_def *px_shader_lookup(const char *name);
 int px_shader_register(const px_shader_def *def);
 const px_shader_def *px_shader_builtins(void);
+const px_shader_def *px_shader_registered(int i);
 /* The tables merged by px_shader_builtins, NULL-name ended. */
 extern const px_shader_def px_shaders_material[];   /* shaders_material.c */
 extern const px_shader_def px_shaders_atmosphere[]; /* shaders_atmos.c */

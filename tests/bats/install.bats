@@ -1,5 +1,5 @@
 # tests: make install, make uninstall
-# requires: make
+# requires: make cc
 load helper
 
 @test "make install puts every program and man page under DESTDIR/PREFIX" {
@@ -16,6 +16,12 @@ load helper
 		s=$(basename "$(dirname "$m")")
 		[ -f "$T/stage/opt/px/share/man/$s/$n" ] || { echo "missing $s/$n"; false; }
 	done
+	# the headers a shader library needs, enough to build the example one
+	for h in shader.h noise.h error.h; do
+		[ -f "$T/stage/opt/px/include/pixcon/$h" ] || { echo "missing include/pixcon/$h"; false; }
+	done
+	make -s -C "$ROOT/examples/shaders" OUT="$T/lib" PIXCON_INCLUDE="$T/stage/opt/px/include/pixcon" >/dev/null
+	[ -f "$T/lib/myshaders.so" ]
 	# an installed program runs
 	"$T/stage/opt/px/bin/px-parse" --version | grep -q '^px-parse (pixcon) '
 	make -s -C "$ROOT" uninstall PREFIX=/opt/px DESTDIR="$T/stage" >/dev/null

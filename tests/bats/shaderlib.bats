@@ -1,0 +1,272 @@
+# tests: px-raster
+# requires: px-parse px-encode make cc nm python3
+load helper
+
+# The example library, built by its own Makefile into $T.
+build_example() {
+	make -s -C "$EX/shaders" OUT="$T" >/dev/null
+	[ -f "$T/myshaders.so" ]
+}
+
+# bad_lib NAME CFLAGS...: a one-shader library from the source below,
+# varied by -D: NAME (string), KIND, FN, ABI, NOENTRY, ABOUT.
+bad_lib() {
+	local out=$1
+	shift
+	cat >"$T/bad.c" <<'EOF2'
+#include "shader.h"
+static int f(px_shader_param *p)
+{
+	for (int k = 0; k < 3; k++)
+		p->out[k] *= (k == 1);
+	return 1;
+}
+#ifndef NAME
+#define NAME "bad_one"
+#endif
+#ifndef KIND
+#define KIND PX_SHADER_SURFACE
+#endif
+#ifndef FN
+#define FN f
+#endif
+#ifndef ABI
+#define ABI PX_SHADER_ABI
+#endif
+#ifndef ABOUT
+#define ABOUT "green only"
+#endif
+#ifdef UNDEF
+extern double px_no_such_function(double);
+static int g(px_shader_param *p) { p->out[0] *= px_no_such_function(1); return 1; }
+#undef FN
+#define FN g
+#endif
+static const px_shader_def t[] = { { NAME, KIND, FN, 0, ABOUT }, { 0, 0, 0, 0, 0 } };
+#ifndef NOENTRY
+const px_shader_def *pixcon_shaders(int *abi)
+{
+	*abi = ABI;
+	return t;
+}
+#else
+const px_shader_def *not_the_entry(void) { return t; }
+#endif
+EOF2
+	cc -shared -fPIC -I"$ROOT/libpx" "$@" -o "$T/$out" "$T/bad.c"
+}
+
+# checker_scene: the square of textures.bats (4x4 at z = 0 filling 64x64,
+# lit so that a pixel is its shader colour) with checker on it.
+checker_scene() {
+	printf '4 1 4\n-2 -2 0\n2 -2 0\n2 2 0\n-2 2 0\n4 1 4 3 2\n' >sq.spg
+	printf 'KA 0 0 0\nKD 1 1 1\nKS 0 0 0\nSPECN 1\nLUM 0 0 0\n\nno_of_sides 0\n' >m.ilm
+	printf 'ALL 1\n1\n%s SURFACE\n0\n' "${1:-checker}" >c.3dt
+	cat >t.list <<'EOF2'
+list
+frame_count 1
+object_count 3
+camera { location 0 0 10 coa 0 0 0 fov 22.619864948040426 }
+light { type far direction 0 0 -1 ambient 0 0 0 diffuse 1 1 1 }
+polygon { file sq.spg shade constant m.ilm 3d_texture c.3dt }
+EOF2
+	px-parse t.list >t.pxs
+}
+
+# pix PPM X Y: "r g b" of one pixel of the first image of a P6 stream
+pix() {
+	python3 -c 'import sys
+d = open(sys.argv[1], "rb").read()
+t, p = [], 0
+while len(t) < 4:
+    while d[p:p + 1].isspace(): p += 1
+    s = p
+    while not d[p:p + 1].isspace(): p += 1
+    t.append(d[s:p])
+w = int(t[1]); px = d[p + 1:]
+k = 3 * (int(sys.argv[3]) * w + int(sys.argv[2]))
+print(px[k], px[k + 1], px[k + 2])' "$@"
+}
+
+@test "shaderlib: the example library builds with its Makefile and exports only its entry point" {
+	build_example
+	nm -D --defined-only "$T/myshaders.so" | grep -q ' T pixcon_shaders$'
+	[ "$(nm -D --defined-only "$T/myshaders.so" | grep -c ' T ')" -eq 1 ]
+	# it leaves px_fbm to px-raster, which exports it (-rdynamic)
+	nm -D "$T/myshaders.so" | grep -q ' U px_fbm$'
+	nm -D --defined-only "$(command -v px-raster)" | grep -q ' px_fbm$'
+}
+
+@test "shaderlib: stripes.list renders with -S; the square's pixels follow the stripes and tint formulas" {
+	build_example
+	(cd "$EX/shaders" && px-parse stripes.list | px-raster -x 128 -y 64 -q -S "$T/myshaders.so" |
+		px-encode -ppm -) >s.ppm
+	# the view spans x -8..8, y -4..4 at z = 0: pixel (px, py) shows
+	# x = -8 + (px + 0.5) / 8, y = 4 - (py + 0.5) / 8; inside the square
+	# (x -7..-1, y -3..3, one pixel in from its edges) the colour is
+	# band[floor(x) mod 3] (ambient 0.2 + diffuse 0.8 = 1), then tint:
+	# 0.75 c + 0.25 (0.2, 0.4, 1)
+	python3 - s.ppm <<'EOF2'
+import math, sys
+d = open(sys.argv[1], "rb").read()
+t, p = [], 0
+while len(t) < 4:
+    while d[p:p + 1].isspace(): p += 1
+    s = p
+    while not d[p:p + 1].isspace(): p += 1
+    t.append(d[s:p])
+w, h = int(t[1]), int(t[2]); px = d[p + 1:]
+assert (w, h) == (128, 64), (w, h)
+band = [(1, .25, .25), (.25, 1, .25), (.25, .25, 1)]
+sky = (0.2, 0.4, 1)
+n = bad = 0
+for py in range(h):
+    for pxl in range(w):
+        x = -8 + (pxl + 0.5) / 8; y = 4 - (py + 0.5) / 8
+        if not (-7 + 0.125 < x < -1 - 0.125 and -3 + 0.125 < y < 3 - 0.125):
+            continue
+        c = band[math.floor(x) % 3]
+        want = [(0.75 * c[k] + 0.25 * sky[k]) * 255 for k in range(3)]
+        k = 3 * (py * w + pxl)
+        got = px[k:k + 3]
+        n += 1
+        if max(abs(got[i] - want[i]) for i in range(3)) > 1:
+            bad += 1
+            if bad < 5: print("pixel", pxl, py, "got", list(got), "want", want)
+assert n == 46 * 46, n
+sys.exit(1 if bad else 0)
+EOF2
+	# the sphere (centre x 4, radius 3) is mottled and dotted: many colours,
+	# some of them yellow (blue well under red)
+	python3 - s.ppm <<'EOF2'
+import sys
+d = open(sys.argv[1], "rb").read()
+px = d[d.index(b"255\n") + 4:]
+cols = set(); yellow = 0
+for py in range(16, 48):
+    for x in range(84, 108):
+        k = 3 * (py * 128 + x); r, g, b = px[k:k + 3]
+        cols.add((r, g, b)); yellow += b < r // 2
+assert len(cols) > 50 and yellow > 10, (len(cols), yellow)
+EOF2
+	# the shaders write no shared state: one thread or four, the same frame
+	(cd "$EX/shaders" && px-parse stripes.list | px-raster -x 128 -y 64 -q -j 4 -S "$T/myshaders.so" |
+		px-encode -ppm -) >s4.ppm
+	(cd "$EX/shaders" && px-parse stripes.list | px-raster -x 128 -y 64 -q -j 1 -S "$T/myshaders.so" |
+		px-encode -ppm -) >s1.ppm
+	cmp s1.ppm s4.ppm
+	cmp s.ppm s4.ppm
+}
+
+@test "shaderlib: the example Makefile's render target writes its PNG" {
+	make -s -C "$EX/shaders" OUT="$T" RENDER_OUT="$T/out" PX_BIN="$(dirname "$(command -v px-raster)")" SIZE="-x 64 -y 32" render >/dev/null
+	[ -s "$T/out/shaders-stripes.00000.png" ]
+	head -c 8 "$T/out/shaders-stripes.00000.png" | od -An -tx1 | grep -q '89 50 4e 47'
+}
+
+@test "shaderlib: -L lists the built-ins, then each -S library's shaders given before it" {
+	build_example
+	run --separate-stderr px-raster -L </dev/null
+	[ "$status" -eq 0 ] && [ -z "$stderr" ]
+	# every line NAME<tab>surface|atmosphere<tab>ABOUT
+	bad=$(printf '%s\n' "$output" | grep -vcP '^[^\t ]+\t(surface|atmosphere)\t[^\t]*$' || true)
+	[ "$bad" -eq 0 ]
+	for s in checker marble wood wave; do
+		printf '%s\n' "$output" | grep -qP "^$s\tsurface\t"
+	done
+	printf '%s\n' "$output" | grep -qP '^fog\tatmosphere\t'
+	! printf '%s\n' "$output" | grep -q '^stripes'
+	builtin=$(printf '%s\n' "$output" | wc -l)
+	# with the library: the same lines, then its four in table order
+	run --separate-stderr px-raster -S "$T/myshaders.so" -L
+	[ "$status" -eq 0 ]
+	[ "$(printf '%s\n' "$output" | wc -l)" -eq $((builtin + 4)) ]
+	[ "$(printf '%s\n' "$output" | tail -n 4 | cut -f 1,2 | tr '\t\n' ':,')" = \
+		"stripes:surface,polka:surface,mottle:surface,tint:atmosphere," ]
+	# a name without a / is a file in the current directory
+	cp "$T/myshaders.so" "$T/local.so"
+	px-raster -S local.so -L | grep -qP '^tint\tatmosphere\t'
+	# -L counts only the -S before it, and exits without loading the rest
+	run --separate-stderr px-raster -L -S "$T/myshaders.so" -S nosuch.so
+	[ "$status" -eq 0 ]
+	[ "$(printf '%s\n' "$output" | wc -l)" -eq "$builtin" ]
+}
+
+@test "shaderlib: a library's shader overrides a built-in of its name; a later library wins" {
+	bad_lib green.so -DNAME='"checker"' -DABOUT='"green checker"'
+	bad_lib green2.so -DNAME='"checker"' -DABOUT='"second green"'
+	checker_scene
+	px-raster -x 64 -y 64 -q t.pxs | px-encode -ppm - >plain.ppm
+	px-raster -x 64 -y 64 -q -S ./green.so t.pxs | px-encode -ppm - >green.ppm
+	# built-in checker at pixel (5, 5) (x, y = -1.66, 1.66: floor sum -1, odd): 0.2 grey;
+	# (40, 20) (x, y = 0.53, 0.72: floor sum 0): white
+	[ "$(pix plain.ppm 5 5)" = "51 51 51" ]
+	[ "$(pix plain.ppm 40 20)" = "255 255 255" ]
+	# the library's checker keeps only green, everywhere
+	[ "$(pix green.ppm 5 5)" = "0 255 0" ]
+	[ "$(pix green.ppm 40 20)" = "0 255 0" ]
+	# -L shows checker once, in its place, with the winner's text
+	px-raster -S ./green.so -L >l1
+	[ "$(grep -c '^checker' l1)" -eq 1 ]
+	[ "$(head -n 1 l1)" = "$(printf 'checker\tsurface\tgreen checker')" ]
+	[ "$(px-raster -S ./green.so -S ./green2.so -L | grep '^checker' | cut -f 3)" = "second green" ]
+	[ "$(px-raster -S ./green2.so -S ./green.so -L | grep '^checker' | cut -f 3)" = "green checker" ]
+	[ "$(px-raster -L | wc -l)" -eq "$(wc -l <l1)" ]
+}
+
+@test "shaderlib: -S errors name the file, exit 1 and write nothing" {
+	build_example
+	checker_scene stripes
+	run --separate-stderr px-raster -q -S nosuch.so t.pxs
+	fails_with 1 "px-raster: nosuch.so: no such file"
+	run --separate-stderr px-raster -q -S
+	fails_with 1 "px-raster: -S needs a shader library file"
+	echo "not a library" >text.so
+	run --separate-stderr px-raster -q -S ./text.so t.pxs
+	fails_with 1 "px-raster: ./text.so: not a shared library"
+	run --separate-stderr px-raster -q -S . t.pxs
+	fails_with 1 "px-raster: .: not a regular file"
+	bad_lib noentry.so -DNOENTRY
+	run --separate-stderr px-raster -q -S ./noentry.so t.pxs
+	fails_with 1 "px-raster: ./noentry.so: no entry point 'pixcon_shaders'"
+	bad_lib abi.so -DABI=999
+	run --separate-stderr px-raster -q -S ./abi.so t.pxs
+	fails_with 1 "px-raster: ./abi.so: built for shader ABI 999, but this pixcon has ABI "
+	bad_lib kind.so -DKIND=7
+	run --separate-stderr px-raster -q -S ./kind.so -L
+	fails_with 1 "px-raster: ./kind.so: shader 'bad_one' has kind 7"
+	bad_lib nofn.so -DFN=0
+	run --separate-stderr px-raster -q -S ./nofn.so t.pxs
+	fails_with 1 "px-raster: ./nofn.so: shader 'bad_one' has no function"
+	bad_lib noname.so -DNAME='""'
+	run --separate-stderr px-raster -q -S ./noname.so t.pxs
+	fails_with 1 "px-raster: ./noname.so: shader 1: the name must be"
+	bad_lib space.so -DNAME='"two words"'
+	run --separate-stderr px-raster -q -S ./space.so t.pxs
+	fails_with 1 "px-raster: ./space.so: shader 1: the name must be"
+	bad_lib tab.so -DABOUT='"a\tb"'
+	run --separate-stderr px-raster -q -S ./tab.so t.pxs
+	fails_with 1 "px-raster: ./tab.so: shader 'bad_one': its about text"
+	bad_lib undef.so -DUNDEF
+	run --separate-stderr px-raster -q -S ./undef.so t.pxs
+	fails_with 1 "px-raster: ./undef.so: cannot load: "
+	[[ "$stderr" == *px_no_such_function* ]]
+	# an error in a later library fails the run too
+	run --separate-stderr px-raster -q -S "$T/myshaders.so" -S ./abi.so t.pxs
+	fails_with 1 "./abi.so: built for shader ABI 999"
+}
+
+@test "shaderlib: a .3dt naming a shader no library has is an error; with the library it renders" {
+	build_example
+	checker_scene stripez
+	run --separate-stderr px-raster -x 64 -y 64 -q -S "$T/myshaders.so" t.pxs
+	fails_with 1 "c.3dt: unknown shader 'stripez'"
+	checker_scene stripes
+	run --separate-stderr px-raster -x 64 -y 64 -q t.pxs
+	fails_with 1 "c.3dt: unknown shader 'stripes'"
+	px-raster -x 64 -y 64 -q -S "$T/myshaders.so" t.pxs | px-encode -ppm - >s.ppm
+	# x = -2 + 5.5 / 16 = -1.66: floor -2, band 1 (green, 0.25 of the rest)
+	[ "$(pix s.ppm 5 5)" = "64 255 64" ]
+	# x = -2 + 40.5 / 16 = 0.53: band 0 (red)
+	[ "$(pix s.ppm 40 10)" = "255 64 64" ]
+}
