@@ -93,6 +93,8 @@ int d_tex_color(const d_ctx *d, px_vec3 P, px_vec3 N, double u, double v, double
 	for (int k = 0; k < 3; k++)
 		col[k] = r_tofloat(cc[k]);
 	r_light_ambient(d->light, &s, amb);
+	if (d->nbeams)
+		r_beams_add(d->beams, d->nbeams, &s, P, N, col, amb);
 	return 1;
 }
 
@@ -126,12 +128,21 @@ void d_shade_color(const d_ctx *d, px_vec3 P, px_vec3 N, const double loc[3], fl
 		N2 = N;
 	double cc[3];
 	r_light_eval(d->light, &s, P, N2, cc);
+	r_light_ambient(d->light, &s, amb);
+	if (d->nbeams) {
+		/* beams are lighting: added before the atmosphere shaders */
+		float bc[3] = { 0, 0, 0 }, ba[3] = { 0, 0, 0 };
+		r_beams_add(d->beams, d->nbeams, &s, P, N2, bc, ba);
+		for (int k = 0; k < 3; k++) {
+			cc[k] += bc[k];
+			amb[k] = r_tofloat(amb[k] + ba[k]);
+		}
+	}
 	for (int k = 0; k < 3; k++)
 		p.out[k] = cc[k] + p.add[k];
 	px_shader_run(d->sh, d->surfno, PX_SHADER_ATMOSPHERE, &p);
 	for (int k = 0; k < 3; k++)
 		col[k] = r_tofloat(p.out[k]);
-	r_light_ambient(d->light, &s, amb);
 }
 
 static inline double wrapd(double d, double period)
@@ -193,8 +204,8 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 	/* plane gradients of q[0] = iz and q[1+k] = a[k] * iz */
 	int na = d->mode == D_COLOR || d->mode == D_PHONG ? 3 : 0;
 	int tm = d->mode == D_PHONG || d->mode == D_ALEX ? d->tmap : R_TM_NONE;
-	if (tm)
-		na = 6;
+	if (tm || (d->mode == D_COLOR && d->nbeams))
+		na = 6; /* textures; gouraud's normals for the beam lights */
 	double qa[1 + R_MAXATTR], qb[1 + R_MAXATTR], qc[1 + R_MAXATTR], gx[1 + R_MAXATTR], gy[1 + R_MAXATTR];
 	qa[0] = a->iz; qb[0] = b->iz; qc[0] = c->iz;
 	float lo[1 + R_MAXATTR], hi[1 + R_MAXATTR];
@@ -294,11 +305,28 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 				col[0] = L[0];
 				col[1] = L[1];
 				col[2] = L[2];
+				if (d->nbeams) {
+					float amb[3] = { d->ambc[0], d->ambc[1], d->ambc[2] };
+					px_vec3 P = px_v3((x + 0.5 - d->cx) * invS * z, ry * z, z);
+					r_beams_add(d->beams, d->nbeams, d->surf, P, d->fn, col, amb);
+					put(d, pi, z, z, col[0], col[1], col[2], amb);
+					continue;
+				}
 				break;
 			case D_COLOR:
 				col[0] = clampf((q0[1] + fgx[1] * i) * z, lo[1], hi[1]);
 				col[1] = clampf((q0[2] + fgx[2] * i) * z, lo[2], hi[2]);
 				col[2] = clampf((q0[3] + fgx[3] * i) * z, lo[3], hi[3]);
+				if (d->nbeams && na >= 6) {
+					float amb[3] = { d->ambc[0], d->ambc[1], d->ambc[2] };
+					px_vec3 P = px_v3((x + 0.5 - d->cx) * invS * z, ry * z, z);
+					px_vec3 N = px_v3_norm(px_v3(clampf((q0[4] + fgx[4] * i) * z, lo[4], hi[4]),
+					                             clampf((q0[5] + fgx[5] * i) * z, lo[5], hi[5]),
+					                             clampf((q0[6] + fgx[6] * i) * z, lo[6], hi[6])));
+					r_beams_add(d->beams, d->nbeams, d->surf, P, N, col, amb);
+					put(d, pi, z, z, col[0], col[1], col[2], amb);
+					continue;
+				}
 				break;
 			default: {
 				px_vec3 N = d->fn;
@@ -352,6 +380,12 @@ void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2)
 				col[0] = r_tofloat(cc[0]);
 				col[1] = r_tofloat(cc[1]);
 				col[2] = r_tofloat(cc[2]);
+				if (d->nbeams) {
+					float amb[3] = { d->ambc[0], d->ambc[1], d->ambc[2] };
+					r_beams_add(d->beams, d->nbeams, d->surf, P, N, col, amb);
+					put(d, pi, z, z, col[0], col[1], col[2], amb);
+					continue;
+				}
 				break;
 			}
 			}

@@ -233,6 +233,10 @@ int r_draw_geom(r_ctx *rc, const r_item *it, const r_geom *g, int pass)
 			d->ixf = px_m4_identity();
 	}
 	d->tmap = tm;
+	/* gouraud under beam lights: the normal rides in a[3..5] for them */
+	int beamn = d->mode == D_COLOR && d->nbeams && !tm;
+	if (beamn)
+		na = 6;
 	for (uint32_t p = 0; p < g->npolys; p++) {
 		uint32_t n = g->count[p], s = g->start[p];
 		unsigned all = 0x1f, any = 0;
@@ -292,6 +296,11 @@ int r_draw_geom(r_ctx *rc, const r_item *it, const r_geom *g, int pass)
 					cv[k].a[2] = N.z;
 				} else {
 					r_light_eval(&it->light, surf, px_v3(e[0], e[1], e[2]), N, cv[k].a);
+					if (beamn) {
+						cv[k].a[3] = N.x;
+						cv[k].a[4] = N.y;
+						cv[k].a[5] = N.z;
+					}
 				}
 			}
 		}
@@ -369,6 +378,10 @@ int r_draw_item(r_ctx *rc, const r_frame *f, const r_op *op)
 	d->raycast = (it->o.flags & PX_F_RAYCAST) != 0;
 	d->light = &it->light;
 	d->line_bias = 1;
+	/* beam lights light the lit surfaces (not lines, particles, bw, irradiant) */
+	int lit = it->shade != PX_SHADE_BW && it->shade != PX_SHADE_IRRADIANT && it->shade != PX_SHADE_DOT &&
+	          it->shade != PX_SHADE_WFBW && it->o.prim != PX_LINE && it->o.prim != PX_PARTICLE;
+	d->nbeams = op->pass == R_P_DRAW && lit ? f->nbeams : 0;
 	if (op->pass == R_P_CORONA) {
 		d->transp = 0;
 		r_corona_draw(rc, it);

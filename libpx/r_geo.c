@@ -801,6 +801,12 @@ void r_ray_draw(r_ctx *rc, const r_item *it)
 				r_light_eval(&it->light, s, P, N, c);
 				for (int k = 0; k < 3; k++)
 					col[k] = r_tofloat(c[k]);
+				if (d->nbeams) {
+					float bamb[3] = { amb[0], amb[1], amb[2] };
+					r_beams_add(d->beams, d->nbeams, s, P, N, col, bamb);
+					put_tex(d, i, z, col, bamb);
+					continue;
+				}
 			}
 			d_pixel(d, i, z, col);
 		}

@@ -266,6 +266,11 @@ static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culle
 	int out = 0;
 	int filled = shade != PX_SHADE_DOT && shade != PX_SHADE_WFBW;
 	int ray = !pp->opt->pencil && (o->flags & PX_F_RAYCAST) && filled;
+	/* beam-light casters: opaque filled surfaces, tessellated even when
+	 * out of view or raycast (their shadows may fall into view) */
+	int casts = pp->f->nbeams && !pp->opt->no_shadows && filled && !it->transparent && !it->ghost &&
+	            (o->prim == PX_POLYGON || o->prim == PX_SPATCH || o->prim == PX_GEOSPHERE ||
+	             o->prim == PX_GEOCONE || o->prim == PX_GEOCYLINDER);
 	it->kind = R_K_GEOM;
 	switch (o->prim) {
 	case PX_POLYGON: {
@@ -320,7 +325,7 @@ static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culle
 		px_vec3 c = px_v3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
 		double r = 1.25 * px_v3_len(px_v3(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2])) / 2;
 		out = bound_sphere(it, cam, &M, c, r, &ce);
-		if (!out || want_shadow) {
+		if (!out || want_shadow || casts) {
 			if (!r_spatch_tess(gr, cam, &M, fine, &it->g))
 				OOM("tessellating a spatch");
 		}
@@ -347,7 +352,7 @@ static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culle
 		}
 		it->quadric = o->prim;
 		out = bound_sphere(it, cam, &M, px_v3(0, 0, 0), r, &ce);
-		if ((!out && !ray) || want_shadow) {
+		if ((!out && !ray) || want_shadow || casts) {
 			int ok = o->prim == PX_GEOSPHERE ? r_sphere_tess(o->axis, cam, &M, fine, &it->g)
 			         : r_cone_tess(it->qa[0], it->qa[1], it->qa[2], cam, &M, fine, &it->g);
 			if (!ok)
@@ -409,6 +414,7 @@ static int prepare(r_prep *pp, int i, const px_object *o, r_item *it, int *culle
 	}
 	}
 	r_light_for_object(&pp->f->light, ce, &it->light);
+	it->casts = casts && it->g.npolys > 0;
 	it->g.mat = it->mat;
 	if (o->prim == PX_POLYGON || o->prim == PX_SPATCH)
 		it->g.per_side = 1;
@@ -574,6 +580,7 @@ static void ctx_init(r_ctx *rc, const r_frame *f, int y0, int y1)
 	d->cy = f->cam.cy;
 	d->ztest = d->zwrite = 1;
 	d->line_bias = 1;
+	d->beams = f->beams;
 }
 
 /* Run the frame's operations on n bands; 0 on out of memory. */
@@ -628,6 +635,67 @@ static int run_bands(const px_render_opts *opt, r_frame *f, int n, int frame, px
 
 /* ---- the frame ---- */
 
+static int is_beam(int t)
+{
+	return t == PX_LIGHT_BEAM_FAR || t == PX_LIGHT_BEAM_POINT || t == PX_LIGHT_SIMPLE_BEAM_FAR ||
+	       t == PX_LIGHT_SIMPLE_BEAM_POINT;
+}
+
+/*
+ * beams_setup - every beam light of the frame (at most R_MAXBEAMS) into
+ * f->beams, in eye space, with its filter image loaded (once per run).
+ * None under -p. 0 on error.
+ */
+static int beams_setup(const px_render_opts *opt, px_render_state *st, px_defs *defs, px_frame *fr, r_frame *f,
+                       px_error *err)
+{
+	if (opt->pencil)
+		return 1;
+	int n = 0;
+	for (int i = 0; i < fr->n; i++)
+		if (obj_prim(&fr->rec[i]) == PX_LIGHT) {
+			px_object o;
+			if (!decode(fr, i, &o, err))
+				return 0;
+			if (!is_beam(o.light_type))
+				continue;
+			if (n == R_MAXBEAMS) {
+				px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: more than %d beam lights", fr->frame, i + 1,
+				          R_MAXBEAMS);
+				return 0;
+			}
+			if (!f->beams && !(f->beams = calloc(R_MAXBEAMS, sizeof *f->beams))) {
+				px_seterr(err, PX_EXIT_IO, "out of memory for frame %d", fr->frame);
+				return 0;
+			}
+			const px_texture *flt = NULL;
+			px_error e;
+			if (o.tex2d && !(flt = r_tex_image(st, opt->no_mipmap, defs, o.tex2d, fr->frame, &e))) {
+				px_seterr(err, e.status ? e.status : PX_EXIT_INPUT, "frame %d: record %d: %s", fr->frame, i + 1,
+				          e.msg);
+				return 0;
+			}
+			if (!r_beam_setup(&f->beams[n], &o, &f->cam, flt, &e)) {
+				px_seterr(err, e.status, "frame %d: record %d: %s", fr->frame, i + 1, e.msg);
+				return 0;
+			}
+			f->nbeams = ++n;
+		}
+	return 1;
+}
+
+/* The beam lights' depth maps (none under -n). 0 on out of memory. */
+static int beams_map(const px_render_opts *opt, r_frame *f)
+{
+	if (opt->no_shadows)
+		return 1;
+	int size = opt->beam_map > 0 ? opt->beam_map : f->nbeams <= 16 ? R_BEAM_MAP : R_BEAM_MAP / 2;
+	for (int k = 0; k < f->nbeams; k++)
+		if (!r_beam_map(&f->beams[k], &f->cam, f->items, f->nitems, size))
+			return 0;
+	return 1;
+}
+
 /*
  * render_into - draw the frame's objects into raster r (R G B A Z), with
  * the camera set up for r's size. used[i] is set for every record drawn.
@@ -680,6 +748,8 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 		warn(opt, st, R_WARN_UP, msg);
 	}
 	r_light_setup(&f.light, &light, &f.cam);
+	if (!beams_setup(opt, st, defs, fr, &f, err))
+		return 0;
 
 	r_prep pp = { opt, st, defs, fr, &f, r_cache_get(st) };
 	if (!pp.cache)
@@ -714,6 +784,10 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 		st->stats.polygons += it->kind > 0 ? it->g.npolys : 0;
 		f.nitems++;
 	}
+	if (ok && !beams_map(opt, &f)) {
+		px_seterr(err, PX_EXIT_IO, "out of memory for the beam lights' depth maps of frame %d", fr->frame);
+		ok = 0;
+	}
 	if (ok) {
 		for (size_t k = 0; k < npx; k++) {
 			float a = f.al[k] > 0 ? f.al[k] : 1;
@@ -734,6 +808,9 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 	free(f.items);
 	free(f.ops);
 	free(f.amb);
+	for (int k = 0; k < f.nbeams; k++)
+		r_beam_free(&f.beams[k]);
+	free(f.beams);
 	return ok;
 }
 

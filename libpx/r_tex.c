@@ -43,7 +43,7 @@ struct r_texstate {
 	int mipmap;
 	int noise_ready;
 	px_noise noise;
-	r_tfile *f;
+	r_tfile **f;                  /* each entry allocated alone: items keep pointers into it */
 	size_t nf, capf;
 };
 
@@ -54,10 +54,11 @@ void r_tex_state_free(px_render_state *st)
 		return;
 	px_texcache_free(t->cache);
 	for (size_t i = 0; i < t->nf; i++) {
-		free(t->f[i].path);
-		px_texfile_free(&t->f[i].tf);
-		if (t->f[i].has_sh)
-			px_shader_script_free(&t->f[i].sh);
+		free(t->f[i]->path);
+		px_texfile_free(&t->f[i]->tf);
+		if (t->f[i]->has_sh)
+			px_shader_script_free(&t->f[i]->sh);
+		free(t->f[i]);
 	}
 	free(t->f);
 	free(t);
@@ -91,11 +92,11 @@ static struct r_texstate *tex_state(px_render_state *st, int no_mipmap, px_error
 static const px_texfile *tex_file(struct r_texstate *t, const char *path, int kind, px_error *err)
 {
 	for (size_t i = 0; i < t->nf; i++)
-		if (t->f[i].kind == kind && !strcmp(t->f[i].path, path))
-			return &t->f[i].tf;
+		if (t->f[i]->kind == kind && !strcmp(t->f[i]->path, path))
+			return &t->f[i]->tf;
 	if (t->nf == t->capf) {
 		size_t nc = t->capf ? 2 * t->capf : 8;
-		r_tfile *q = realloc(t->f, nc * sizeof *q);
+		r_tfile **q = realloc(t->f, nc * sizeof *q);
 		if (!q) {
 			px_seterr(err, PX_EXIT_IO, "out of memory");
 			return NULL;
@@ -103,18 +104,24 @@ static const px_texfile *tex_file(struct r_texstate *t, const char *path, int ki
 		t->f = q;
 		t->capf = nc;
 	}
-	r_tfile *f = &t->f[t->nf];
-	memset(f, 0, sizeof *f);
-	if (!px_texfile_load(path, kind, &f->tf, err))
+	r_tfile *f = calloc(1, sizeof *f);
+	if (!f) {
+		px_seterr(err, PX_EXIT_IO, "out of memory");
 		return NULL;
+	}
+	if (!px_texfile_load(path, kind, &f->tf, err)) {
+		free(f);
+		return NULL;
+	}
 	f->path = strdup(path);
 	if (!f->path) {
 		px_texfile_free(&f->tf);
+		free(f);
 		px_seterr(err, PX_EXIT_IO, "out of memory");
 		return NULL;
 	}
 	f->kind = kind;
-	t->nf++;
+	t->f[t->nf++] = f;
 	return &f->tf;
 }
 
@@ -125,8 +132,8 @@ static const px_shader_script *shader_script(struct r_texstate *t, const char *p
 		return NULL;
 	r_tfile *f = NULL;
 	for (size_t i = 0; i < t->nf; i++)
-		if (t->f[i].kind == PX_REF_3DT && !strcmp(t->f[i].path, path))
-			f = &t->f[i];
+		if (t->f[i]->kind == PX_REF_3DT && !strcmp(t->f[i]->path, path))
+			f = t->f[i];
 	if (!f->has_sh) {
 		if (!px_shader_script_build(&f->tf, &f->sh, err))
 			return NULL;
@@ -483,4 +490,25 @@ int r_tex_prepare(px_render_state *st, int no_mipmap, const px_defs *defs, int f
 		return 0;
 	it->tmap = R_TM_QUAD;
 	return 1;
+}
+
+/* The image (or the .vid frame) DREF ref names, for a beam light's filter. */
+const px_texture *r_tex_image(px_render_state *st, int no_mipmap, const px_defs *defs, uint32_t ref, int frame,
+                              px_error *err)
+{
+	const px_ref *r = px_defs_ref(defs, ref);
+	if (!r) {
+		px_seterr(err, PX_EXIT_INPUT, "2d_texture names reference %lu, which is not defined", (unsigned long)ref);
+		return NULL;
+	}
+	if (r->kind != PX_REF_IMAGE && r->kind != PX_REF_VID) {
+		px_seterr(err, PX_EXIT_INPUT, "2d_texture of a beam light needs an image or a .vid file, found %s", r->path);
+		return NULL;
+	}
+	if (!st) {
+		px_seterr(err, PX_EXIT_INTERNAL, "textures need a render state");
+		return NULL;
+	}
+	struct r_texstate *ts = tex_state(st, no_mipmap, err);
+	return ts ? tex_image(ts, r->path, frame, err) : NULL;
 }

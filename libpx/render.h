@@ -63,6 +63,7 @@ typedef struct {
 	int no_shadows;             /* -n */
 	int threads;                /* -j: bands drawn in parallel; 0 = online cores */
 	int no_mipmap;              /* -ni: textures sampled bilinearly from the full image only */
+	int beam_map;               /* -b N: beam-light depth maps N x N texels; 0 = automatic (1024, 512 over 16 beams) */
 	/* warnings (one-time ones at most once per state); NULL = silent */
 	void (*warn)(void *ctx, const char *msg);
 	void *warn_ctx;
@@ -85,10 +86,11 @@ int px_render_take_defs(px_defs *defs, px_frame *fr, px_error *err);
  * 1 ok with *out set, 0 error. */
 int px_render_raster(const px_render_opts *o, px_frame *fr, px_raster **out, px_error *err);
 /* Render the frame: camera (first CAMERA, else defaults), light (first
- * non-beam LIGHT, else the default), then every object of the kinds
- * rendered here (polygon, spatch, geosphere, geocone, geocylinder, line,
- * particle, radiant), whose OBJ records are removed from fr. Other
- * records (sbfast, beam lights, unknown records) stay, in order. r must
+ * non-beam LIGHT, else the default), every beam LIGHT (at most 64, with
+ * shadows from depth maps unless o->no_shadows), then every object of the
+ * kinds rendered here (polygon, spatch, geosphere, geocone, geocylinder,
+ * line, particle, radiant), whose OBJ records are removed from fr. Other
+ * records (cameras, lights, sbfast, unknown records) stay, in order. r must
  * have planes R G B A Z; drawing is depth-tested against its Z.
  * 1 ok, 0 error with err set (the raster is then unchanged or partly drawn). */
 int px_render_frame(const px_render_opts *o, px_defs *defs, px_frame *fr, px_raster *r, px_error *err);

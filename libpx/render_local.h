@@ -36,6 +36,11 @@
  *   r_tex_corner_uv(P, V, w, h, uv)   texel u, v of V for a quad of corners P[4]
  *   r_tex_shade(d, s, P, N, u, v, rho, ...)  textured lighting of one pixel
  *   r_tex_state_free(st) / r_tex_loads(st)  free; images read so far
+ *   r_tex_image(st, nomip, defs, ref, frame, err)  the image (or .vid frame) a DREF names, loaded once
+ *   r_beam_setup(b, o, cam, filter, err)   a beam light in eye space (r_beam.c has the model)
+ *   r_beam_map(b, cam, items, n, size)     its depth map from the casting items (0: out of memory)
+ *   r_beams_add(b, nb, s, P, N, col, amb)  add the beams' light at eye point P to col and amb
+ *   r_beam_free(b)
  *
  * Driver (screen space: pixels, (0,0) the top-left corner, pixel centres at
  * half-integers, iz = 1/z; only rows y0 <= y < y1 of the band are touched):
@@ -91,6 +96,21 @@ typedef struct {
 	double katt;                  /* far: constant attenuation factor (1, or simple_point's) */
 } r_light;
 
+#define R_MAXBEAMS 64          /* beam lights per frame */
+#define R_BEAM_MAP 1024         /* default depth-map size (texels a side) up to 16 beams; 512 beyond */
+
+typedef struct {
+	int point, simple;            /* beam_point (else beam_far); simple_beam_* */
+	int off;                      /* zero direction: gives no light */
+	px_vec3 pos, dir, right, up;  /* eye space; dir, right, up orthonormal */
+	double d, hw, hl;             /* distance2plane; half width (along right), half length (along up) */
+	double amb[3], dif[3], fatt[3];
+	int att;                      /* beam_point with fatt not all zero */
+	const px_texture *filter;     /* NULL: white */
+	int n;                        /* depth map n x n, 0: no map (no shadows) */
+	float *depth;                 /* light-space depth q.z of the nearest caster, FLT_MAX: none */
+} r_beam;
+
 /* Clip-space vertex: eye position and linear attributes. */
 typedef struct {
 	double p[3];
@@ -141,6 +161,8 @@ typedef struct {
 	px_vec3 fn;                   /* D_ALEX: eye-space unit face normal */
 	double splane[4];             /* D_SHADOW: eye-space plane, unit normal */
 	double S, cx, cy;             /* screen -> eye */
+	const r_beam *beams;          /* the frame's beam lights */
+	int nbeams;                   /* how many light what is being drawn (0: unlit or none) */
 } d_ctx;
 
 /* Geometry: local coordinates, mapped by M. */
@@ -207,6 +229,7 @@ typedef struct {
 	const px_shader_script *sh;
 	const px_noise *noise;
 	int frame;
+	int casts;                    /* g is drawn into the beam lights' depth maps */
 } r_item;
 
 typedef struct {
@@ -223,6 +246,8 @@ typedef struct {
 	int nops;
 	int w, h, interlace;
 	float *r, *g, *b, *al, *z, *amb;
+	r_beam *beams;
+	int nbeams;
 } r_frame;
 
 /* The per-thread rendering context. */
@@ -280,6 +305,13 @@ void r_tex_quad_uv(int quadric, const double qa[3], const px_texture *t, const d
 void r_tex_corner_uv(const double P[4][3], const double V[3], int w, int h, double uv[2]);
 void r_tex_state_free(px_render_state *st);
 long r_tex_loads(const px_render_state *st);
+
+const px_texture *r_tex_image(px_render_state *st, int no_mipmap, const px_defs *defs, uint32_t ref, int frame,
+                              px_error *err);
+int r_beam_setup(r_beam *b, const px_object *o, const r_camera *c, const px_texture *filter, px_error *err);
+int r_beam_map(r_beam *b, const r_camera *c, const r_item *items, int nitems, int n);
+void r_beams_add(const r_beam *b, int nb, const px_surface *s, px_vec3 P, px_vec3 N, float col[3], float amb[3]);
+void r_beam_free(r_beam *b);
 
 void d_triangle(d_ctx *d, const d_vert *v0, const d_vert *v1, const d_vert *v2);
 void d_line(d_ctx *d, const d_vert *a, const d_vert *b);

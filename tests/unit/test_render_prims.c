@@ -855,7 +855,7 @@ TEST(render_simple_lights)
 	}
 }
 
-TEST(render_beam_light_is_not_the_normal_light)
+TEST(render_beam_light_adds_to_the_normal_light)
 {
 	scene s;
 	sc_init(&s);
@@ -866,7 +866,12 @@ TEST(render_beam_light_is_not_the_normal_light)
 	square(&s, 2, 1, -5);
 	poly(&s, 2, 1, PX_SHADE_CONSTANT, 0, PX_MIDGROUND, 0);
 	px_raster *r = sc_render(&s, 21, 21);
-	CHECK_NEAR(at(r, "R", 10, 10), 0.3 + 0.7, 1e-5); /* the default light, not the beam's 0.9 + 0.9 */
+	/* the default far light (0.3 + 0.7) everywhere; inside the beam (|x|,
+	 * |y| <= 0.5: width and length 1 around its axis, the z axis) the
+	 * beam's KA amb + KD dif N.L = 0.9 + 0.9 is added. Pixel 13 is at x =
+	 * 3 / S * 5 = 0.82 with S = 10.5 / tan 30 = 18.19 px per unit. */
+	CHECK_NEAR(at(r, "R", 10, 10), 0.3 + 0.7 + 0.9 + 0.9, 1e-5);
+	CHECK_NEAR(at(r, "R", 13, 10), 0.3 + 0.7, 1e-5);
 	px_raster_free(r);
 	sc_free(&s);
 }
