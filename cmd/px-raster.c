@@ -9,7 +9,7 @@
 #include "shaderlib.h"
 
 static const char usage[] =
-	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-ni] [-j N] [-S LIB]... [-L] [-q] [-v] [FILE]\n"
+	"px-raster [-x WIDTH] [-y HEIGHT] [-s N] [-x2] [-i] [-p] [-n] [-ni] [-b N] [-j N] [-S LIB]... [-L] [-q] [-v] [FILE]\n"
 	"  -x W, -y H  image size (default 640x480; an input raster must match when given)\n"
 	"  -s N        supersample: draw N x N samples per pixel (1 to 16); px-aa, px-encode\n"
 	"              and px-compare reduce them to pixels\n"
@@ -18,6 +18,7 @@ static const char usage[] =
 	"  -p          pencil test: every object as a white wireframe (wfbw)\n"
 	"  -n          no shadows\n"
 	"  -ni         no texture mipmaps: sample the full image bilinearly\n"
+	"  -b N        beam-light depth maps N x N texels, 16 to 8192 (default 1024; 512 over 16 beams)\n"
 	"  -S LIB      load the shared library of shaders LIB (repeatable; a later one wins a\n"
 	"              name); see px-shaders(5)\n"
 	"  -L          list the shaders available (built in and from the -S before it):\n"
@@ -30,7 +31,7 @@ static const char usage[] =
 #define MAXLIBS 64
 
 struct cmdline {
-	long w, h, threads, samples;
+	long w, h, threads, samples, beam_map;
 	int size_given, quiet, verbose, half, interlace, pencil, no_shadows, no_mipmap;
 	const char *input;
 	const char *lib[MAXLIBS]; /* -S, in order */
@@ -68,6 +69,11 @@ static void parse(int argc, char **argv, struct cmdline *c)
 			c->no_shadows = 1;
 		} else if (!strcmp(a, "-ni")) {
 			c->no_mipmap = 1;
+		} else if (!strcmp(a, "-b")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "-b needs a depth-map size (try -h)");
+			if (!px_parse_int(argv[++i], 16, 8192, &c->beam_map))
+				px_die(PX_EXIT_INPUT, "-b '%s': expected a whole number from 16 to 8192", argv[i]);
 		} else if (!strcmp(a, "-j")) {
 			if (i + 1 >= argc)
 				px_die(PX_EXIT_INPUT, "-j needs a number of threads (try -h)");
@@ -185,6 +191,7 @@ int main(int argc, char **argv)
 	o.pencil = c.pencil;
 	o.no_shadows = c.no_shadows;
 	o.no_mipmap = c.no_mipmap;
+	o.beam_map = (int)c.beam_map;
 	o.threads = (int)c.threads;
 	o.warn = c.quiet ? NULL : say;
 	if (!c.quiet && isatty(2))

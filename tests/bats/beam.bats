@@ -219,3 +219,26 @@ light { type beam_point location 0 0 0 direction 0 1 0 up 0 0 -1 distance2plane 
 	fails_with 1 "f.ppm"
 	[[ "$stderr" == *"frame 1: record"* ]]
 }
+
+@test "examples/beams.list renders like its golden image; -b bounds" {
+	# tests/golden/beams.png (320x240) was looked at: the window filter
+	# (textures/window.ppm, dark cross bars on warm panes) lies on the back
+	# wall with the sphere's shadow cut by the floor line, the round spot
+	# (textures/spot.pgm) lights a disc round the sphere with the sphere's
+	# shadow inside it, and the blue simple_beam_far rectangle on the floor
+	# has the sphere's shadow on its left (the light comes from +x). The
+	# numeric checks of each of those effects are the tests above.
+	cd "$EX"
+	px-parse beams.list | px-raster -x 320 -y 240 -q | px-encode -png "$T/out"
+	run px-compare -t 0.004 -m 0.05 "$T/out.00000.png" "$ROOT/tests/golden/beams.png"
+	echo "$output"
+	[ "$status" -eq 0 ]
+	# a coarse depth map moves the shadow edges: measurably different, same picture
+	px-parse beams.list | px-raster -x 320 -y 240 -q -b 32 | px-encode -png "$T/coarse"
+	run px-compare -t 0.004 "$T/coarse.00000.png" "$ROOT/tests/golden/beams.png"
+	[ "$status" -ne 0 ]
+	run --separate-stderr px-raster -b 8
+	fails_with 1 "-b '8': expected a whole number from 16 to 8192"
+	run --separate-stderr px-raster -b
+	fails_with 1 "-b needs a depth-map size"
+}
