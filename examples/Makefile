@@ -11,7 +11,7 @@ SIZE ?= -x 640 -y 480
 SCENES := $(wildcard *.list)
 DONE := $(patsubst %.list,out/%.done,$(SCENES))
 
-all: $(DONE) out/gallery-sky.done anim
+all: $(DONE) out/gallery-sky.done anim shaders
 	@echo "rendered $(words $(SCENES)) scenes and out/gallery-sky into $(CURDIR)/out/"
 
 # parse, render, antialias the edges, encode
@@ -31,7 +31,12 @@ out/gallery-sky.done: gallery.list textures/sky.png $(PX_BIN)/px-raster
 anim:
 	$(MAKE) -C anim PX_BIN=$(abspath $(PX_BIN))
 
+# the user shader library of shaders/ (px-raster -S), built and used
+shaders:
+	$(MAKE) -C shaders render PX_BIN=$(abspath $(PX_BIN))
+
 clean:
 	rm -rf out
 	$(MAKE) -C anim clean
-.PHONY: all clean anim
+	$(MAKE) -C shaders clean
+.PHONY: all clean anim shaders

@@ -486,3 +486,24 @@ print(" ".join(str(v * 255) for v in col))' "$@"
 	b=$(pngtopnm t.00003.png | pnmcut 68 82 24 26 | ppmhist -noheader | md5sum)
 	[ "$a" != "$b" ]
 }
+
+@test "examples: textured.list renders like its goldens (frames 1 and 4)" {
+	# tests/golden/textured-1.png and textured-4.png (320x240) were looked
+	# at: the box shows box.tex's corner/coord/affine faces (green and
+	# purple quadrants of check.png), the sphere sky.png, the cylinder
+	# check.png wrapped once round its axis, and the cone anim.vid (its
+	# frame 1 in frame 1, check.png in frame 4). The pixel rules behind
+	# each are checked exactly by the tests above.
+	cd "$EX"
+	px-parse textured.list | px-raster -x 320 -y 240 -q | px-encode -png "$T/t"
+	run px-compare -t 0.004 -m 0.05 "$T/t.00000.png" "$ROOT/tests/golden/textured-1.png"
+	echo "$output"
+	[ "$status" -eq 0 ]
+	run px-compare -t 0.004 -m 0.05 "$T/t.00003.png" "$ROOT/tests/golden/textured-4.png"
+	echo "$output"
+	[ "$status" -eq 0 ]
+	# -ni changes the minified textures: the goldens are not that render
+	px-parse textured.list | px-raster -x 320 -y 240 -q -ni | px-encode -png "$T/n"
+	run px-compare -t 0 "$T/n.00000.png" "$ROOT/tests/golden/textured-1.png"
+	[ "$status" -ne 0 ]
+}
