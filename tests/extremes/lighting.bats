@@ -129,3 +129,35 @@ FAR='light { type far direction 0 0 -1 ambient 0.3 0.3 0.3 diffuse 0.7 0.7 0.7 }
 	[ "$(cat v.txt)" = "0 255 " ]
 	px-compare -m 0 h.ppm o.pxs
 }
+
+@test "lighting: beam lights at the extremes stay finite and light what their geometry says" {
+	material m.ilm 20
+	# The square is at z = 0, the camera at z = 5. A beam_far along -z with
+	# a huge cross-section lights the whole square at N.L = 1: R = 0.2 * 0.3
+	# (normal light, ambient only) + 1 * (0.3 + 0.4 R.V^20): 0.76 at the
+	# centre (R.V = 1), above 0.36 everywhere.
+	BL='light { type far direction 0 0 -1 ambient 0.3 0.3 0.3 diffuse 0 0 0 }'
+	scene a "$BL" "light { type beam_far location 0 0 10 direction 0 0 -1 width 1e6 length 1e6 diffuse 1 1 1 ambient 0 0 0 }" \
+		"polygon { file sq.spg shade phong m.ilm }"
+	near "$(field a R max)" 0.76 0.002
+	[ "$(awk -v m="$(field a R min)" 'BEGIN { print (m > 0.36) }')" = 1 ]
+	# distance2plane 1e-300 under a pinhole: the pyramid is 1e300 wide, finite
+	scene b "$BL" "light { type beam_point location 0 0 3 direction 0 0 -1 distance2plane 1e-300 width 1 length 1 diffuse 1 1 1 ambient 0 0 0 }" \
+		"polygon { file sq.spg shade phong m.ilm }"
+	# up parallel to the direction: a perpendicular one is chosen, still lit
+	scene c "$BL" "light { type beam_point location 0 0 3 direction 0 0 -1 up 0 0 1 width 1 length 1 diffuse 1 1 1 ambient 0 0 0 }" \
+		"polygon { file sq.spg shade phong m.ilm }"
+	[ "$(awk -v m="$(field c R max)" 'BEGIN { print (m > 0.3) }')" = 1 ]
+	# a beam light on the surface itself: it lights nothing, no NaN
+	scene d "$BL" "light { type beam_point location 0 0 0 direction 0 0 -1 width 1 length 1 diffuse 1 1 1 }" \
+		"polygon { file sq.spg shade phong m.ilm }"
+	near "$(field d R max)" 0.06 1e-6
+	# a zero direction (px-parse refuses it) is an error there
+	printf 'list\nframe_count 1\nobject_count 1\nlight { type beam_far direction 0 0 0 }\n' > z.list
+	run --separate-stderr px-parse z.list
+	fails_with 1 "direction must not be 0 0 0"
+	# a huge scale: the same beam 1e6 times as far and as wide gives the same square
+	scene e "$BL" "light { type beam_far location 0 0 1e7 direction 0 0 -1 width 1e12 length 1e12 diffuse 1 1 1 ambient 0 0 0 }" \
+		"polygon { file sq.spg shade phong m.ilm }"
+	near "$(field e R min)" "$(field a R min)" 1e-6
+}
