@@ -242,3 +242,38 @@ light { type beam_point location 0 0 0 direction 0 1 0 up 0 0 -1 distance2plane 
 	run --separate-stderr px-raster -b
 	fails_with 1 "-b needs a depth-map size"
 }
+
+@test "beam lights: a .vid filter shows its frame N in frame N (repeat wraps)" {
+	write_pix
+	printf 'P3 1 1 255\n255 0 0\n' >"$T/r.ppm"
+	printf 'P3 1 1 255\n0 255 0\n' >"$T/g.ppm"
+	printf 'asdf repeat\n2\nmono r.ppm\nmono g.ppm\n' >"$T/f.vid"
+	scene v "$FAR"
+	sed -i 's/width 12 length 12 diffuse 1 1 1 ambient 0 0 0 }/width 12 length 12 diffuse 1 1 1 ambient 0 0 0 2d_texture f.vid }/' "$T/v.list"
+	# three frames of the same scene
+	python3 - "$T/v.list" <<'PY'
+import sys, re
+p = sys.argv[1]; s = open(p).read()
+head, body = s.split("object_count", 1)
+n, objs = body.split("\n", 1)
+objs = objs.strip().split("\n")
+out = head.replace("frame_count 1", "frame_count 3") + "object_count %d\n" % (3 * len(objs))
+for f in (1, 2, 3):
+    for o in objs:
+        out += o.replace("{", "{ frame %d" % f, 1) + "\n"
+open(p, "w").write(out)
+PY
+	(cd "$T" && px-parse v.list | px-raster -x 200 -y 200 | px-encode -ppm - >all.ppm)
+	python3 - "$T/all.ppm" "$T" <<'PY'
+import sys
+d = open(sys.argv[1], "rb").read(); i = 0; k = 0
+while i < len(d):
+    w, h = 200, 200
+    j = d.index(b"255\n", i) + 4
+    open("%s/v%d.ppm" % (sys.argv[2], k), "wb").write(d[i:j + 3 * w * h])
+    i = j + 3 * w * h; k += 1
+PY
+	[ "$(pix v0 100 100)" = "255 0 0," ]
+	[ "$(pix v1 100 100)" = "0 255 0," ]
+	[ "$(pix v2 100 100)" = "255 0 0," ]
+}
