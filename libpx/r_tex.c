@@ -267,6 +267,34 @@ static void affine_ab(const double *V0, const double *V1, const double *V2, cons
 	}
 }
 
+/* The uv of corner k of the polygon of n corners starting at index s, by entry en
+ * (texture t), in level-0 texels. */
+static void poly_corner_uv(const px_texent *en, const px_mesh *m, uint32_t s, uint32_t n, uint32_t k,
+                           const px_texture *t, double uv[2])
+{
+	const double *V0 = m->verts + 3 * (size_t)m->idx[s];
+	const double *V = m->verts + 3 * (size_t)m->idx[s + k];
+	uv[0] = uv[1] = 0;
+	if (en->how == PX_TEXMAP_COORD) {
+		if (k < en->nuv) {
+			uv[0] = en->uv[2 * k];
+			uv[1] = en->uv[2 * k + 1];
+		}
+	} else if (en->how == PX_TEXMAP_AFFINE && n >= 3) {
+		double a, b;
+		affine_ab(V0, m->verts + 3 * (size_t)m->idx[s + 1], m->verts + 3 * (size_t)m->idx[s + 2], V, &a, &b);
+		for (int j = 0; j < 2; j++)
+			uv[j] = en->uv[j] + a * (en->uv[2 + j] - en->uv[j]) + b * (en->uv[4 + j] - en->uv[j]);
+	} else {
+		double P[4][3];
+		for (int c = 0; c < 4; c++) {
+			uint32_t vi = en->corner[c] >= 1 && en->corner[c] <= m->nverts ? en->corner[c] - 1 : 0;
+			memcpy(P[c], m->verts + 3 * (size_t)vi, sizeof P[c]);
+		}
+		r_tex_corner_uv(P, V, t->w, t->h, uv);
+	}
+}
+
 /* Per-corner uv of a polygon mesh from its .tex file. */
 static int mesh_uv(struct r_texstate *ts, const px_texfile *tf, const px_mesh *m, int frame, r_item *it,
                    px_error *err)
@@ -303,30 +331,23 @@ static int mesh_uv(struct r_texstate *ts, const px_texfile *tf, const px_mesh *m
 		}
 		it->ptex[p] = t;
 		uint32_t n = m->count[p], s = m->start[p];
-		const double *V0 = m->verts + 3 * (size_t)m->idx[s];
+		/* stored as float: shift the polygon's coordinates by whole
+		 * texture periods to near the origin first (the texture repeats),
+		 * so far-off coordinates keep their precision */
+		double umin = INFINITY, vmin = INFINITY;
 		for (uint32_t k = 0; k < n; k++) {
-			const double *V = m->verts + 3 * (size_t)m->idx[s + k];
-			double uv[2] = { 0, 0 };
-			if (en->how == PX_TEXMAP_COORD) {
-				if (k < en->nuv) {
-					uv[0] = en->uv[2 * k];
-					uv[1] = en->uv[2 * k + 1];
-				}
-			} else if (en->how == PX_TEXMAP_AFFINE && n >= 3) {
-				double a, b;
-				affine_ab(V0, m->verts + 3 * (size_t)m->idx[s + 1], m->verts + 3 * (size_t)m->idx[s + 2], V, &a, &b);
-				for (int j = 0; j < 2; j++)
-					uv[j] = en->uv[j] + a * (en->uv[2 + j] - en->uv[j]) + b * (en->uv[4 + j] - en->uv[j]);
-			} else {
-				double P[4][3];
-				for (int c = 0; c < 4; c++) {
-					uint32_t vi = en->corner[c] >= 1 && en->corner[c] <= m->nverts ? en->corner[c] - 1 : 0;
-					memcpy(P[c], m->verts + 3 * (size_t)vi, sizeof P[c]);
-				}
-				r_tex_corner_uv(P, V, t->w, t->h, uv);
-			}
-			it->cuv[2 * (s + k)] = (float)uv[0];
-			it->cuv[2 * (s + k) + 1] = (float)uv[1];
+			double uv[2];
+			poly_corner_uv(en, m, s, n, k, t, uv);
+			umin = fmin(umin, uv[0]);
+			vmin = fmin(vmin, uv[1]);
+		}
+		double du = isfinite(umin) ? floor(umin / t->w) * t->w : 0;
+		double dv = isfinite(vmin) ? floor(vmin / t->h) * t->h : 0;
+		for (uint32_t k = 0; k < n; k++) {
+			double uv[2];
+			poly_corner_uv(en, m, s, n, k, t, uv);
+			it->cuv[2 * (s + k)] = (float)(uv[0] - du);
+			it->cuv[2 * (s + k) + 1] = (float)(uv[1] - dv);
 		}
 	}
 	free(use);
