@@ -6,7 +6,7 @@ load helper
 # generator, tests/bench/scenes/gen): 160x120, the mesh a 101 x 101 vertex
 # grid (20,000 triangles). Each setting's RMS error against the reference
 # render (phong, raycast on every primitive that allows it, -s 8 reduced by
-# px-aa's box filter) must stay under its bound: the bound is the value
+# px-aa's box filter; textures with their mipmaps) must stay under its bound: the bound is the value
 # measured when the bound was written (the comment next to it) times 1.1
 # plus 0.0005, rounded up to 3 digits, so a regression in accuracy fails
 # make check. Timing is never asserted.
@@ -105,6 +105,30 @@ bounds() {
 	grazing|-s 4|phong||full|-s 4||0.00158	# measured 0.000975
 	grazing|-s 4, -r gauss|phong||full|-s 4|-r gauss|0.00425	# measured 0.00341
 	grazing|-s 4 raycast|phong|raycast|full|-s 4||0.0011	# measured 0.000541
+	# textured: setting|shade|raycast|light|px-raster options|px-aa options|bound
+	textured|default|phong||full||-|0.0229	# measured 0.0203
+	textured|shade wfbw|wfbw||full||-|0.515	# measured 0.467
+	textured|shade bw|bw||full||-|0.319	# measured 0.289
+	textured|shade constant|constant||full||-|0.0246	# measured 0.0218
+	textured|shade gouraud|gouraud||full||-|0.0229	# measured 0.0203
+	textured|shade alex|alex||full||-|0.0246	# measured 0.0218
+	textured|shade palex|palex||full||-|0.0216	# measured 0.0192
+	textured|raycast|phong|raycast|full||-|0.0215	# measured 0.019
+	textured|simple_ lights|phong||simple||-|0.166	# measured 0.15
+	textured|-x2|phong||full|-x2|-|0.0592	# measured 0.0533
+	textured|-i|phong||full|-i|-|0.0644	# measured 0.0581
+	textured|-x2 -i|phong||full|-x2 -i|-|0.121	# measured 0.11
+	textured|-p|phong||full|-p|-|0.515	# measured 0.467
+	textured|px-aa -ae|phong||full||-ae|0.0362	# measured 0.0324
+	textured|px-aa -a|phong||full||-a|0.0452	# measured 0.0406
+	textured|-s 2|phong||full|-s 2||0.0116	# measured 0.0101
+	textured|-s 2, -r gauss|phong||full|-s 2|-r gauss|0.0162	# measured 0.0143
+	textured|-s 4|phong||full|-s 4||0.00693	# measured 0.00584
+	textured|-s 4, -r gauss|phong||full|-s 4|-r gauss|0.0141	# measured 0.0124
+	textured|-s 4 raycast|phong|raycast|full|-s 4||0.00662	# measured 0.00556
+	textured|-ni|phong||full|-ni|-|0.0364	# measured 0.0326
+	textured|-ni -s 2|phong||full|-ni -s 2||0.018	# measured 0.0158
+	textured|-ni -s 4|phong||full|-ni -s 4||0.0104	# measured 0.00896
 ROWS
 }
 
@@ -158,6 +182,11 @@ check_scene() { # SCENE: every setting of it under its bound
 	get() { awk -F'\t' -v n="$1" '$1 == n { print $2 }' rms.txt; }
 	awk -v a="$(get '-s 4')" -v b="$(get '-s 2')" -v c="$(get default)" -v r="$(get raycast)" \
 		'BEGIN { if (!(a < b && b < c && r <= c * 1.001 && c > 0.005)) { print "-s 4 " a ", -s 2 " b ", default " c ", raycast " r; exit 1 } }'
+	# and where there are textures, mipmaps beat point lookups at every
+	# sample count (by a fifth at least: measured 0.0203 against 0.0326)
+	[ "$sc" = textured ] || return 0
+	awk -v d="$(get default)" -v n="$(get -ni)" -v s2="$(get '-s 2')" -v n2="$(get '-ni -s 2')" -v s4="$(get '-s 4')" -v n4="$(get '-ni -s 4')" \
+		'BEGIN { if (!(n > 1.2 * d && n2 > s2 && n4 > s4)) { print "-ni " n " / " d ", -ni -s 2 " n2 " / " s2 ", -ni -s 4 " n4 " / " s4; exit 1 } }'
 }
 
 @test "tradeoff: gallery, every setting within its error bound" {
@@ -176,8 +205,12 @@ check_scene() { # SCENE: every setting of it under its bound
 	check_scene grazing
 }
 
+@test "tradeoff: the textured floor, every setting within its error bound" {
+	check_scene textured
+}
+
 @test "tradeoff: the reference render is deterministic, byte for byte, on 1 and 2 threads" {
-	for sc in gallery spheres; do
+	for sc in gallery spheres textured; do
 		prepare $sc
 		stream $sc phong raycast full > in.pxs
 		px-raster -q -j 1 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > a.pxs
