@@ -507,3 +507,23 @@ print(" ".join(str(v * 255) for v in col))' "$@"
 	run px-compare -t 0 "$T/n.00000.png" "$ROOT/tests/golden/textured-1.png"
 	[ "$status" -ne 0 ]
 }
+
+@test "examples: the shader galleries render like their goldens" {
+	# tests/golden/shaders.png (320x240, examples/shaders.list: all 21
+	# built-in surface shaders (and fog), one raycast sphere each, in the order of
+	# the file's comment) and tests/golden/atmosphere.png (the four
+	# atmosphere shaders, a receding column of spheres each) were looked
+	# at: every sphere shows its shader's pattern (checker squares, wood
+	# rings, planks, craters, continents, bands, contour lines, the carpet's
+	# motif; fog greying with distance, energy_beam's bolts). The shaders'
+	# formulas are checked exactly by tests/unit/test_shader*.c. This scene
+	# also names 21 .3dt files: more than the texture store's first block
+	# (8), which once left drawn objects pointing into freed memory.
+	cd "$EX"
+	for s in shaders atmosphere; do
+		px-parse $s.list | px-raster -x 320 -y 240 -q | px-encode -png "$T/$s"
+		run px-compare -t 0.004 -m 0.05 "$T/$s.00000.png" "$ROOT/tests/golden/$s.png"
+		echo "$output"
+		[ "$status" -eq 0 ]
+	done
+}
