@@ -317,34 +317,15 @@ void r_beams_add(const r_beam *bs, int nb, const px_surface *s, px_vec3 P, px_ve
 		filter_color(b, fa, fb, F);
 		px_vec3 L;
 		double att = 1;
-		if (b->point) {
-			px_vec3 d = px_v3_sub(b->pos, P);
-			double dist = px_v3_len(d);
-			L = dist > 0 ? px_v3_scale(d, 1 / dist) : px_v3(0, 0, 0);
-			if (b->att) {
-				double den = b->fatt[0] * dist * dist + b->fatt[1] * dist + b->fatt[2];
-				if (den > 0 && isfinite(den) && isfinite(1 / den))
-					att = 1 / den;
-			}
-		} else {
+		if (b->point)
+			r_point_towards(b->pos, P, b->att, b->fatt, &L, &att);
+		else
 			L = px_v3_scale(b->dir, -1);
-		}
 		double nl = px_v3_dot(N, L), kdl = 0, ksl = 0, vis = 0;
 		if (nl > 0) {
 			vis = visible(b, q, fa, fb, nl);
 			kdl = nl;
-			if (b->simple) {
-				ksl = 0;
-			} else if (s->specn == 0) {
-				ksl = 1;
-			} else {
-				px_vec3 R = px_v3_sub(px_v3_scale(N, 2 * nl), L);
-				px_vec3 V = px_v3_norm(px_v3_scale(P, -1));
-				double rv = px_v3_dot(R, V);
-				if (rv > 1)
-					rv = 1;
-				ksl = rv > 0 ? pow(rv, s->specn) : 0;
-			}
+			ksl = b->simple ? 0 : r_specular(N, L, P, nl, s->specn);
 		}
 		for (int c = 0; c < 3; c++) {
 			double add = F[c] * (s->ka[c] * b->amb[c] + vis * att * b->dif[c] * (s->kd[c] * kdl + s->ks[c] * ksl));

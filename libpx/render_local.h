@@ -11,6 +11,8 @@
  *   r_light_setup(l, o, cam)          light in eye space
  *   r_light_for_object(l, c, out)     the light an object at eye point c sees (simple_ lights)
  *   r_light_eval(l, s, P, N, out)     colour at eye point P with unit normal N
+ *   r_point_towards(pos, P, att, fatt, &L, &ATT)  direction and attenuation towards a point light
+ *   r_specular(N, L, P, nl, specn)    max(0, R.V)^SPECN (0^0 = 1)
  *   r_light_ambient(l, s, out)        its ambient-only part, KA amb + LUM (what a shadow leaves)
  *   r_clip_poly(cam, in, n, na, out, tmp)  Sutherland-Hodgman against the 5 planes
  *   r_clip_segment(cam, a, b, t0, t1) parametric clip of a segment
@@ -37,6 +39,10 @@
  *   r_tex_shade(d, s, P, N, u, v, rho, ...)  textured lighting of one pixel
  *   r_tex_state_free(st) / r_tex_loads(st)  free; images read so far
  *   r_tex_image(st, nomip, defs, ref, frame, err)  the image (or .vid frame) a DREF names, loaded once
+ *   r_tex_noise(st, err)              the run's noise lattice (terrain heights)
+ *   r_tex_script(st, defs, ref, err)  the shader script of a .3dt DREF, built once
+ *   r_tex_file(st, defs, ref, kind, err)  a texture file DREF of that kind, parsed once
+ *   r_tex_named(st, nomip, path, frame, err)  an image (or .vid frame) by file name, loaded once
  *   r_beam_setup(b, o, cam, filter, err)   a beam light in eye space (r_beam.c has the model)
  *   r_beam_map(b, cam, items, n, size)     its depth map from the casting items (0: out of memory)
  *   r_beams_add(b, nb, s, P, N, col, amb)  add the beams' light at eye point P to col and amb
@@ -59,6 +65,7 @@
 #include <stdint.h>
 
 #include "render.h"
+#include "scenefiles.h"
 #include "shader.h"
 #include "texture.h"
 #include "vec.h"
@@ -308,6 +315,10 @@ long r_tex_loads(const px_render_state *st);
 
 const px_texture *r_tex_image(px_render_state *st, int no_mipmap, const px_defs *defs, uint32_t ref, int frame,
                               px_error *err);
+const px_noise *r_tex_noise(px_render_state *st, px_error *err);
+const px_shader_script *r_tex_script(px_render_state *st, const px_defs *defs, uint32_t ref, px_error *err);
+const px_texfile *r_tex_file(px_render_state *st, const px_defs *defs, uint32_t ref, int kind, px_error *err);
+const px_texture *r_tex_named(px_render_state *st, int no_mipmap, const char *path, int frame, px_error *err);
 int r_beam_setup(r_beam *b, const px_object *o, const r_camera *c, const px_texture *filter, px_error *err);
 int r_beam_map(r_beam *b, const r_camera *c, const r_item *items, int nitems, int n);
 void r_beams_add(const r_beam *b, int nb, const px_surface *s, px_vec3 P, px_vec3 N, float col[3], float amb[3]);
@@ -332,6 +343,36 @@ static inline float r_tofloat(double v)
 	return (float)v;
 }
 
+/* Towards a point light at pos from P: unit L (zero at the light itself)
+ * and ATT = 1 / (A d^2 + B d + C) when att is set and that is positive
+ * and finite, else 1. */
+static inline void r_point_towards(px_vec3 pos, px_vec3 P, int att, const double fatt[3], px_vec3 *L, double *ATT)
+{
+	px_vec3 d = px_v3_sub(pos, P);
+	double dist = px_v3_len(d);
+	*L = dist > 0 ? px_v3_scale(d, 1 / dist) : px_v3(0, 0, 0);
+	*ATT = 1;
+	if (att) {
+		double den = fatt[0] * dist * dist + fatt[1] * dist + fatt[2];
+		if (den > 0 && isfinite(den) && isfinite(1 / den))
+			*ATT = 1 / den;
+	}
+}
+
+/* The specular factor max(0, R.V)^SPECN at eye point P, for N.L = nl > 0
+ * (0^0 = 1: SPECN 0 gives 1). */
+static inline double r_specular(px_vec3 N, px_vec3 L, px_vec3 P, double nl, double specn)
+{
+	if (specn == 0)
+		return 1;
+	px_vec3 R = px_v3_sub(px_v3_scale(N, 2 * nl), L);
+	px_vec3 V = px_v3_norm(px_v3_scale(P, -1));
+	double rv = px_v3_dot(R, V);
+	if (rv > 1)
+		rv = 1;
+	return rv > 0 ? pow(rv, specn) : 0;
+}
+
 /*
  * r_light_eval - the guide's lighting model at one surface point.
  * In: eye-space point P, unit normal N (zero allowed: ambient only), the
@@ -343,16 +384,9 @@ static inline float r_tofloat(double v)
 static inline void r_light_eval(const r_light *l, const px_surface *s, px_vec3 P, px_vec3 N, double out[3])
 {
 	px_vec3 L;
-	double att = 1;
+	double att;
 	if (l->point) {
-		px_vec3 d = px_v3_sub(l->pos, P);
-		double dist = px_v3_len(d);
-		L = dist > 0 ? px_v3_scale(d, 1 / dist) : px_v3(0, 0, 0);
-		if (l->att) {
-			double den = l->fatt[0] * dist * dist + l->fatt[1] * dist + l->fatt[2];
-			if (den > 0 && isfinite(den) && isfinite(1 / den))
-				att = 1 / den;
-		}
+		r_point_towards(l->pos, P, l->att, l->fatt, &L, &att);
 	} else {
 		L = l->dir;
 		att = l->katt;
@@ -361,18 +395,7 @@ static inline void r_light_eval(const r_light *l, const px_surface *s, px_vec3 P
 	double kdl = 0, ksl = 0;
 	if (nl > 0) {
 		kdl = nl;
-		if (l->nospec) {
-			ksl = 0;
-		} else if (s->specn == 0) {
-			ksl = 1;
-		} else {
-			px_vec3 R = px_v3_sub(px_v3_scale(N, 2 * nl), L);
-			px_vec3 V = px_v3_norm(px_v3_scale(P, -1));
-			double rv = px_v3_dot(R, V);
-			if (rv > 1)
-				rv = 1;
-			ksl = rv > 0 ? pow(rv, s->specn) : 0;
-		}
+		ksl = l->nospec ? 0 : r_specular(N, L, P, nl, s->specn);
 	}
 	for (int k = 0; k < 3; k++)
 		out[k] = s->ka[k] * l->amb[k] + att * l->dif[k] * (s->kd[k] * kdl + s->ks[k] * ksl) + s->lum[k];
