@@ -2,7 +2,8 @@
 #   make -C examples                 all scenes, PNG series out/NAME.NNNNN.png
 #   make -C examples out/box.done    one scene
 #   make -C examples SIZE="-x 320 -y 240"
-# Each scene goes through real pipes: px-parse | px-raster | px-encode.
+# Each scene goes through real pipes: px-parse | px-raster | px-encode
+# (terrain.list: px-parse | px-sbfast | px-raster | px-aa | px-encode).
 SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
 .DELETE_ON_ERROR:
@@ -18,6 +19,15 @@ all: $(DONE) out/gallery-sky.done anim shaders
 out/%.done: %.list $(wildcard *.spg *.sp *.ilm) $(PX_BIN)/px-raster
 	@mkdir -p out
 	$(PX_BIN)/px-parse $< | $(PX_BIN)/px-raster $(SIZE) | $(PX_BIN)/px-aa -ae | $(PX_BIN)/px-encode -png out/$*
+	@touch $@
+
+# the terrain scene: px-sbfast draws the sbfast terrain, px-raster the
+# sphere into the same depth buffer (this explicit rule wins over the
+# pattern rule above, which would drop the terrain)
+out/terrain.done: terrain.list terrain.ilm box.ilm textures/terrain.3dt $(PX_BIN)/px-sbfast $(PX_BIN)/px-raster
+	@mkdir -p out
+	$(PX_BIN)/px-parse terrain.list | $(PX_BIN)/px-sbfast -q $(SIZE) | $(PX_BIN)/px-raster $(SIZE) | \
+		$(PX_BIN)/px-aa -ae | $(PX_BIN)/px-encode -png out/terrain
 	@touch $@
 
 # every stage: 2x2 supersampling reduced by px-aa, then a background

@@ -182,6 +182,19 @@ static const px_height_def builtins[] = {
 	{ NULL, NULL, NULL }
 };
 
+/* flat_alt: the plane h = 0 (a ground plane; not a multifractal, so not
+ * in px_height_builtins(), but found by px_height_lookup). */
+static double flat_alt(const px_height_param *p)
+{
+	(void)p;
+	return 0;
+}
+
+static const px_height_def planes[] = {
+	{ "flat_alt", flat_alt, "the flat plane h = 0: a ground plane" },
+	{ NULL, NULL, NULL }
+};
+
 static const px_height_def *extra[MAXHEIGHTS];
 static int nextra;
 
@@ -201,6 +214,9 @@ const px_height_def *px_height_lookup(const char *name)
 	for (const px_height_def *d = builtins; d->name; d++)
 		if (!strcasecmp(d->name, name))
 			return d;
+	for (const px_height_def *d = planes; d->name; d++)
+		if (!strcasecmp(d->name, name))
+			return d;
 	return NULL;
 }
 
@@ -211,5 +227,93 @@ int px_height_register(const px_height_def *def)
 	if (nextra >= MAXHEIGHTS || !def || !def->name || !def->fn)
 		return 0;
 	extra[nextra++] = def;
+	return 1;
+}
+
+/* Every name px_height_lookup knows (registered, built-in, flat_alt) into
+ * names[0..max-1]; returns how many. For did-you-mean messages. */
+int px_height_names(const char **names, int max)
+{
+	int n = 0;
+	for (int i = nextra - 1; i >= 0 && n < max; i--)
+		names[n++] = extra[i]->name;
+	for (const px_height_def *d = builtins; d->name && n < max; d++)
+		names[n++] = d->name;
+	for (const px_height_def *d = planes; d->name && n < max; d++)
+		names[n++] = d->name;
+	return n;
+}
+
+/* sum of p->freq[i] for i = from .. ceil(p->octaves) (at most 128) */
+static double weight_sum(const px_height_param *p, int from)
+{
+	int n = (int)ceil(p->octaves);
+	if (n > PX_HEIGHT_MAX_OCTAVES)
+		n = PX_HEIGHT_MAX_OCTAVES;
+	double s = 0;
+	for (int i = from; i <= n; i++)
+		s += p->freq[i];
+	return s;
+}
+
+/*
+ * px_height_bounds - in: a prepared block p (H, lacunarity, octaves,
+ * freq) and the shader d. Out: *lo <= h <= *hi for every point, distance
+ * and octave reduction (plane units); 1 when d is a built-in (or
+ * flat_alt), 0 with -inf/+inf for a registered shader (no bound known).
+ *
+ * The noise bound: on the lattice's z = 0 plane px_noise3 is a weighted
+ * average (fade weights, summing to 1) of four corner values g . d with
+ * |g| = 1 and |d| <= sqrt 2, so |noise| <= N = sqrt 2. With W = sum of
+ * freq[1..ceil(octaves)] (every octave the block can use; a fractional
+ * or dropped octave only shrinks a term):
+ *   hybrid   s_0 in [0.7 - N, 0.7 + N]; each later term w s_i with
+ *            |w| <= 1 (w is clamped to <= 1 and the sum stops at w <= 0)
+ *            and |s_i| <= (N + 0.7) freq[i]:
+ *            h in [0.7 - N - (N + 0.7) W, (N + 0.7)(1 + W)]
+ *   x_alt    hybrid - 0.9;  default_alt  max(0, x_alt)
+ *   mnb_alt  every s_i in [0, 1]: h in [0, 1 + W]
+ *   barfland each octave multiplies h by a factor in [1 - (N + 0.3) f_i,
+ *            1 + (N + 0.3) f_i]: |h| <= (N + 0.3) prod_i (1 + (N + 0.3) f_i)
+ *   flat_alt 0
+ */
+int px_height_bounds(const px_height_def *d, const px_height_param *p, double *lo, double *hi)
+{
+	const double N = sqrt(2.0);
+	double W = weight_sum(p, 1);
+	*lo = -INFINITY;
+	*hi = INFINITY;
+	if (!d)
+		return 0;
+	if (d->fn == x_alt || d->fn == default_alt) {
+		double a = HYBRID_OFFSET - N - (N + HYBRID_OFFSET) * W - HYBRID_SEA;
+		double b = (N + HYBRID_OFFSET) * (1 + W) - HYBRID_SEA;
+		if (d->fn == default_alt) {
+			a = a > 0 ? a : 0;
+			b = b > 0 ? b : 0;
+		}
+		*lo = a;
+		*hi = b;
+	} else if (d->fn == mnb_alt) {
+		*lo = 0;
+		*hi = 1 + W;
+	} else if (d->fn == barfland_alt) {
+		int n = (int)ceil(p->octaves);
+		n = n > PX_HEIGHT_MAX_OCTAVES ? PX_HEIGHT_MAX_OCTAVES : n;
+		double b = N + HETERO_OFFSET;
+		for (int i = 1; i <= n; i++)
+			b *= 1 + (N + HETERO_OFFSET) * p->freq[i];
+		*lo = -b;
+		*hi = b;
+	} else if (d->fn == flat_alt) {
+		*lo = *hi = 0;
+	} else {
+		return 0;
+	}
+	if (!isfinite(*lo) || !isfinite(*hi)) {
+		*lo = -INFINITY;
+		*hi = INFINITY;
+		return 0;
+	}
 	return 1;
 }

@@ -8,6 +8,11 @@
  *   px_height_lookup(name)                the registered height shader of that name (any case), or NULL
  *   px_height_register(def)               add (or replace) one; 0 when the table is full
  *   px_height_builtins()                  the built-in table, NULL-name ended
+ *   px_height_bounds(d, p, &lo, &hi)      lo <= height <= hi everywhere; 0 (and +-inf) when unknown
+ *   px_height_names(names, max)           every name lookup knows, for did-you-mean
+ *
+ * flat_alt (h = 0, a ground plane) is found by px_height_lookup but is no
+ * multifractal, so px_height_builtins() leaves it out.
  *
  * A height shader is given a point (x, y) of a flat plane and the
  * distance from the camera, and returns the height there: a finite
@@ -65,5 +70,7 @@ double px_height_octaves(const px_height_param *p);
 const px_height_def *px_height_lookup(const char *name);
 int px_height_register(const px_height_def *def);
 const px_height_def *px_height_builtins(void);
+int px_height_bounds(const px_height_def *d, const px_height_param *p, double *lo, double *hi);
+int px_height_names(const char **names, int max);
 
 #endif

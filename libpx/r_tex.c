@@ -533,3 +533,45 @@ const px_texture *r_tex_image(px_render_state *st, int no_mipmap, const px_defs 
 	struct r_texstate *ts = tex_state(st, no_mipmap, err);
 	return ts ? tex_image(ts, r->path, frame, err) : NULL;
 }
+
+/* ---- shared with the terrain renderer (terrain.c) ---- */
+
+/* The run's noise lattice (./perlin.4, else the built-in one), loaded once. */
+const px_noise *r_tex_noise(px_render_state *st, px_error *err)
+{
+	struct r_texstate *t = tex_state(st, 0, err);
+	return t ? noise_lattice(t, err) : NULL;
+}
+
+/* The shader script of the .3dt DREF ref names, built once per run. */
+const px_shader_script *r_tex_script(px_render_state *st, const px_defs *defs, uint32_t ref, px_error *err)
+{
+	const px_ref *r = px_defs_ref(defs, ref);
+	if (!r || r->kind != PX_REF_3DT) {
+		px_seterr(err, PX_EXIT_INPUT, "3d_texture names reference %lu, which is not a defined .3dt",
+		          (unsigned long)ref);
+		return NULL;
+	}
+	struct r_texstate *t = tex_state(st, 0, err);
+	return t ? shader_script(t, r->path, err) : NULL;
+}
+
+/* The parsed texture file of kind (PX_REF_*) that DREF ref names, once per run. */
+const px_texfile *r_tex_file(px_render_state *st, const px_defs *defs, uint32_t ref, int kind, px_error *err)
+{
+	const px_ref *r = px_defs_ref(defs, ref);
+	if (!r || r->kind != kind) {
+		px_seterr(err, PX_EXIT_INPUT, "2d_texture names reference %lu, which is not a defined %s file",
+		          (unsigned long)ref, px_ref_kind_name(kind));
+		return NULL;
+	}
+	struct r_texstate *t = tex_state(st, 0, err);
+	return t ? tex_file(t, r->path, kind, err) : NULL;
+}
+
+/* The image (or .vid frame) of a file name, loaded once per run. */
+const px_texture *r_tex_named(px_render_state *st, int no_mipmap, const char *path, int frame, px_error *err)
+{
+	struct r_texstate *t = tex_state(st, no_mipmap, err);
+	return t ? tex_image(t, path, frame, err) : NULL;
+}

@@ -303,7 +303,8 @@ static int warp_fn(px_shader_param *p)
 	return 1;
 }
 
-/* The terrain bands by altitude a: water below 0 (darker with depth),
+/* The terrain bands by altitude a: water to 0 (sea level is water;
+ * darker with depth),
  * sand to 0.1, grass to 0.6, rock to 1, snow above. */
 static const double t_water[3] = { 0.1, 0.3, 0.7 }, t_deep[3] = { 0.03, 0.1, 0.35 },
                     t_sand[3] = { 0.85, 0.8, 0.55 }, t_grass[3] = { 0.25, 0.55, 0.2 },
@@ -312,7 +313,7 @@ static const double t_water[3] = { 0.1, 0.3, 0.7 }, t_deep[3] = { 0.03, 0.1, 0.3
 static void terrain_colour(double a, double c[3])
 {
 	for (int k = 0; k < 3; k++) {
-		if (a < 0)
+		if (a <= 0)
 			c[k] = t_water[k] + (t_deep[k] - t_water[k]) * clamp01(-a);
 		else if (a < 0.1)
 			c[k] = t_sand[k];
@@ -326,7 +327,7 @@ static void terrain_colour(double a, double c[3])
 }
 
 /*
- * terrain: colour by the altitude a = y: water (0.1, 0.3, 0.7) below 0,
+ * terrain: colour by the altitude a = y: water (0.1, 0.3, 0.7) to 0,
  * mixed towards (0.03, 0.1, 0.35) by clamp(-a); sand (0.85, 0.8, 0.55) to
  * 0.1; grass (0.25, 0.55, 0.2) to 0.6; rock (0.5, 0.45, 0.4) to 1; snow
  * (0.95, 0.95, 1) above. out *= band.
@@ -550,7 +551,7 @@ const px_shader_def px_shaders_material[] = {
 	{ "cloud", PX_SHADER_SURFACE, cloud, NULL, "white wisps stretched along x, blended over the colour found" },
 	{ "stars", PX_SHADER_SURFACE, stars, NULL, "darkens the surface to 0.15 and adds sparse bright star points" },
 	{ "warp", PX_SHADER_SURFACE, warp, NULL, "moves in by an fBm vector (0.4) so the shaders after it see a warped point" },
-	{ "terrain", PX_SHADER_SURFACE, terrain, NULL, "bands by altitude y: water, sand 0, grass 0.1, rock 0.6, snow 1" },
+	{ "terrain", PX_SHADER_SURFACE, terrain, NULL, "bands by altitude y: water to 0, sand, grass 0.1, rock 0.6, snow 1" },
 	{ "planet2", PX_SHADER_SURFACE, planet2, NULL, "a banded gas giant with a storm oval" },
 	{ "cloud2", PX_SHADER_SURFACE, cloud2, NULL, "dense cumulus from turbulence, shaded grey to white" },
 	{ "terrain2", PX_SHADER_SURFACE, terrain2, NULL, "terrain's bands with steep slopes (from the normal) turned to rock" },

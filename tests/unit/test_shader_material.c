@@ -355,7 +355,8 @@ TEST(material_terrain)
 		{ 0.59, 0.25, 0.55, 0.2 },  /* grass, just below */
 		{ 0.1, 0.25, 0.55, 0.2 },   /* grass from 0.1 */
 		{ 0.099, 0.85, 0.8, 0.55 }, /* sand below */
-		{ 0, 0.85, 0.8, 0.55 },     /* sand from 0 */
+		{ 0, 0.1, 0.3, 0.7 },       /* sea level is water (a flat sbfast sea) */
+		{ 1e-9, 0.85, 0.8, 0.55 },  /* sand above it */
 		{ 0.999, 0.5, 0.45, 0.4 },  /* rock below 1 */
 		{ 1, 0.95, 0.95, 1 },       /* snow from 1 */
 		{ 2, 0.95, 0.95, 1 },       /* snow */
@@ -395,10 +396,11 @@ TEST(material_terrain)
 	p.xform[0][0] = 1; p.xform[2][1] = 1; p.xform[1][2] = -1; p.xform[3][3] = 1;
 	run("terrain2", &p);
 	CHECK_NEAR(p.out[1], 0.55, 1e-12);
-	/* terrain3 at integer points: the band edge unmoved, speckle 0.9 */
+	/* terrain3 at integer points: the band edge unmoved (sea level is
+	 * water), speckle 0.9 */
 	p = blk(1, 0, 2, 1, 1, 1);
 	run("terrain3", &p);
-	CHECK_RGB(p, 0.9 * 0.85, 0.9 * 0.8, 0.9 * 0.55, 1e-12);
+	CHECK_RGB(p, 0.9 * 0.1, 0.9 * 0.3, 0.9 * 0.7, 1e-12);
 	p = blk(0, 1, 3, 1, 1, 1);
 	run("terrain3", &p);
 	CHECK_RGB(p, 0.9 * 0.95, 0.9 * 0.95, 0.9, 1e-12);

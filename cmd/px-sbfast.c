@@ -1,0 +1,185 @@
+/* px-sbfast - render the sbfast terrains of a scene or raster stream (ray creeper). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "render.h"
+#include "terrain.h"
+
+static const char usage[] =
+	"px-sbfast [-x WIDTH] [-y HEIGHT] [-s N] [-c F] [-C] [-j N] [-q] [-v] [FILE]\n"
+	"  -x W, -y H  size of a new raster (default 640x480; an input raster must match when given)\n"
+	"  -s N        supersample: N x N samples per pixel (1 to 16), as px-raster -s\n"
+	"  -c F        creep step: F pixel footprints per step (0.05 to 100, default 2);\n"
+	"              smaller is more accurate and slower\n"
+	"  -C          no column coherence (the plain creep; the same image, slower)\n"
+	"  -j N        threads, 1 to 256 (default: the online cores); the output is the same for every N\n"
+	"  -q          no warnings, no progress\n"
+	"  -v          per-frame statistics on standard error\n"
+	"  FILE        scene or raster stream (default or -: standard input)";
+
+struct cmdline {
+	long w, h, threads, samples;
+	double creep;
+	int size_given, quiet, verbose, no_coherence;
+	const char *input;
+};
+
+static void parse(int argc, char **argv, struct cmdline *c)
+{
+	c->w = 640;
+	c->h = 480;
+	c->creep = PX_TERRAIN_CREEP;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (px_cli_common(a, usage))
+			continue;
+		if (!strcmp(a, "-x") || !strcmp(a, "-y")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "%s needs a number (try -h)", a);
+			long *v = a[1] == 'x' ? &c->w : &c->h;
+			if (!px_parse_int(argv[++i], 1, 32768, v))
+				px_die(PX_EXIT_INPUT, "%s '%s': expected a whole number from 1 to 32768", a, argv[i]);
+			c->size_given = 1;
+		} else if (!strcmp(a, "-s")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "-s needs a number of samples (try -h)");
+			if (!px_parse_int(argv[++i], 1, 16, &c->samples))
+				px_die(PX_EXIT_INPUT, "-s '%s': expected a whole number from 1 to 16", argv[i]);
+		} else if (!strcmp(a, "-c")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "-c needs a creep step (try -h)");
+			if (!px_parse_double(argv[++i], &c->creep) || !(c->creep >= 0.05 && c->creep <= 100))
+				px_die(PX_EXIT_INPUT, "-c '%s': expected a number from 0.05 to 100", argv[i]);
+		} else if (!strcmp(a, "-C")) {
+			c->no_coherence = 1;
+		} else if (!strcmp(a, "-j")) {
+			if (i + 1 >= argc)
+				px_die(PX_EXIT_INPUT, "-j needs a number of threads (try -h)");
+			if (!px_parse_int(argv[++i], 1, 256, &c->threads))
+				px_die(PX_EXIT_INPUT, "-j '%s': expected a whole number from 1 to 256", argv[i]);
+		} else if (!strcmp(a, "-q")) {
+			c->quiet = 1;
+		} else if (!strcmp(a, "-v")) {
+			c->verbose = 1;
+		} else if (a[0] == '-' && a[1]) {
+			px_die(PX_EXIT_INPUT, "unknown option '%s' (try -h)", a);
+		} else if (c->input) {
+			px_die(PX_EXIT_INPUT, "more than one input file ('%s' and '%s')", c->input, a);
+		} else {
+			c->input = a;
+		}
+	}
+	long ss = c->samples > 1 ? c->samples : 1;
+	if (c->w * ss > 32768 || c->h * ss > 32768 || c->w * c->h * ss * ss > (1L << 27))
+		px_die(PX_EXIT_INPUT, "image size %ldx%ld with %ldx%ld samples is too large (at most %ld samples in all, 32768 a side)",
+		       c->w, c->h, ss, ss, 1L << 27);
+}
+
+static void say(void *ctx, const char *msg)
+{
+	(void)ctx;
+	px_warn("%s", msg);
+}
+
+/* Progress on a terminal: frame and rows finished, overwritten in place. */
+static void progress(void *ctx, int frame, int rows_done, int rows)
+{
+	(void)ctx;
+	fprintf(stderr, "\r%s: frame %d: %d/%d rows%s", px_prog, frame, rows_done, rows, rows_done >= rows ? "\n" : "");
+}
+
+static px_writer *open_output(px_reader *rd)
+{
+	px_error err = { 0 };
+	px_writer *w = px_writer_open(stdout, "stdout", px_reader_header(rd), px_cmdline(), &err);
+	if (!w)
+		px_die_err(&err);
+	return w;
+}
+
+static void write_frame(px_writer *w, px_frame *fr, const px_raster *r, px_error *err)
+{
+	for (int i = 0; i < fr->npre; i++)
+		if (!px_write_record(w, fr->pre[i].type, fr->pre[i].data, fr->pre[i].len, err))
+			px_die_err(err);
+	if (!px_write_frame_begin(w, fr->frame, err))
+		px_die_err(err);
+	for (int i = 0; i < fr->n; i++)
+		if (!px_write_record(w, fr->rec[i].type, fr->rec[i].data, fr->rec[i].len, err))
+			px_die_err(err);
+	if (!px_raster_write(w, r, err) || !px_write_frame_end(w, err))
+		px_die_err(err);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c = { 0 };
+	px_error err = { 0 };
+	px_cli_init(argc, argv, "px-sbfast");
+	parse(argc, argv, &c);
+
+	px_reader *rd = px_reader_open(c.input, &err);
+	if (!rd)
+		px_die_err(&err);
+	px_writer *w = NULL; /* opened once the first frame rendered: an early error leaves stdout empty */
+	px_render_state state = { 0 };
+	px_render_opts ro;
+	px_render_opts_init(&ro);
+	ro.w = (int)c.w;
+	ro.h = (int)c.h;
+	ro.size_given = c.size_given;
+	ro.samples = (int)c.samples;
+	px_terrain_opts o;
+	px_terrain_opts_init(&o);
+	o.creep = c.creep;
+	o.no_coherence = c.no_coherence;
+	o.threads = (int)c.threads;
+	o.warn = c.quiet ? NULL : say;
+	if (!c.quiet && isatty(2))
+		o.progress = progress;
+	px_defs defs;
+	px_defs_init(&defs);
+	px_frame fr;
+	px_frame_init(&fr);
+	px_terrain_stats s;
+
+	int k;
+	while ((k = px_read_frame(rd, &fr, &err)) == 1) {
+		px_raster *r = NULL;
+		if (!px_render_take_defs(&defs, &fr, &err) || !px_render_raster(&ro, &fr, &r, &err) ||
+		    !px_terrain_frame(&o, &state, &defs, &fr, r, &s, &err))
+			px_die_err(&err);
+		if (c.verbose)
+			px_warn("frame %d: %ld sbfast drawn; %ld rays, %ld height evaluations (%.1f a ray), %ld hits, "
+			        "%ld dither-filled, %ld pixels written; column coherence %s; %d threads; %.3f s",
+			        fr.frame, s.objects, s.rays, s.evals, s.rays ? (double)s.evals / s.rays : 0.0, s.hits,
+			        s.filled, s.pixels, s.coherent ? "on" : "off", s.threads, s.seconds);
+		if (!w)
+			w = open_output(rd);
+		write_frame(w, &fr, r, &err);
+		px_raster_free(r);
+	}
+	if (k < 0)
+		px_die_err(&err);
+	if (!w)
+		w = open_output(rd);
+	/* records after the last frame */
+	for (int i = 0; i < fr.npre; i++) {
+		if (px_defs_take(&defs, fr.pre[i].type, fr.pre[i].data, fr.pre[i].len, &err) < 0)
+			px_die_err(&err);
+		if (!px_write_record(w, fr.pre[i].type, fr.pre[i].data, fr.pre[i].len, &err))
+			px_die_err(&err);
+	}
+	if (!px_writer_finish(w, &err))
+		px_die_err(&err);
+	px_writer_free(w);
+	px_frame_free(&fr);
+	px_defs_free(&defs);
+	px_render_state_free(&state);
+	px_reader_close(rd);
+	px_finish_stdout();
+	return PX_EXIT_OK;
+}

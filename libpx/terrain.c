@@ -1,0 +1,733 @@
+/*
+ * terrain.c - the sbfast ray creeper (see terrain.h) and the frame
+ * driver: objects prepared (shader, fractal block, bounds, transform,
+ * material, textures), rays traced per band of rows into a hit buffer,
+ * dither fill, then the buffer composited into the raster with a strict
+ * depth test (z < Z), so px-raster and px-sbfast meet in one z-buffer.
+ */
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "lex.h"
+#include "render_local.h"
+#include "terrain.h"
+
+/* ---- the creeper ---- */
+
+int px_terrain_setup(px_terrain *T, const px_height_def *d, const px_height_param *hp, const px_mat4 *E,
+                     double S, double near, double back, double creep)
+{
+	memset(T, 0, sizeof *T);
+	T->shader = d;
+	T->hp = *hp;
+	T->E = *E;
+	if (!d || !px_m4_invert(E, &T->Einv) || !(S > 0) || !(near > 0) || !(creep > 0) || !isfinite(S * near * creep))
+		return 0;
+	px_height_bounds(d, hp, &T->lo, &T->hi);
+	const double (*m)[4] = T->Einv.m;
+	double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+	             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+	T->s = cbrt(fabs(det));
+	if (!(T->s > 0) || !isfinite(T->s))
+		return 0;
+	T->S = S;
+	T->near = near;
+	T->back = back > near ? back : near;
+	T->lq = log1p(creep / S);
+	/* column coherence: local y from eye y only, local x and z not from eye
+	 * y. Cross terms below 1e-12 of the scale are made exactly 0 (for
+	 * every ray, coherent or not, so -C changes nothing). */
+	double tol = 1e-12 * T->s;
+	if (fabs(m[1][0]) <= tol && fabs(m[1][2]) <= tol && fabs(m[0][1]) <= tol && fabs(m[2][1]) <= tol &&
+	    m[1][1] > 0) {
+		T->Einv.m[1][0] = T->Einv.m[1][2] = T->Einv.m[0][1] = T->Einv.m[2][1] = 0;
+		T->coherent = 1;
+	}
+	return 1;
+}
+
+int px_terrain_coherent(const px_terrain *T)
+{
+	return T->coherent;
+}
+
+/* The field at local (x, z) for a point at eye depth t (see terrain.h). */
+double px_terrain_height(const px_terrain *T, double x, double z, double t)
+{
+	px_height_param p = T->hp;
+	p.x = x;
+	p.y = z;
+	p.dist = t * T->s;
+	p.pixel_angle = 1 / T->S;
+	double h = T->shader->fn(&p);
+	return isfinite(h) ? h : 0;
+}
+
+typedef struct {
+	double o[3], d[3];            /* local origin and direction per unit eye depth */
+	double tmax;
+	long kmax;                    /* the sample at index kmax is t_max */
+} ray;
+
+static inline double sample_t(const px_terrain *T, const ray *R, long k)
+{
+	if (k >= R->kmax)
+		return R->tmax;
+	return T->near * exp((double)k * T->lq);
+}
+
+/* f(t) = y - h at the ray's point of eye depth t. */
+static inline double ray_f(const px_terrain *T, const ray *R, double t, double p[3])
+{
+	for (int i = 0; i < 3; i++)
+		p[i] = R->o[i] + t * R->d[i];
+	return p[1] - px_terrain_height(T, p[0], p[2], t);
+}
+
+/*
+ * px_terrain_trace - in: the eye ray of screen offset (rx, ry) (eye
+ * direction (rx, ry, 1)); k_from > 0 only when samples 0..k_from-1 are
+ * known to lie above the terrain (coherence: the k_pos of the ray below
+ * in the same column). Out: h (see px_terrain_hit); h->t the eye depth of
+ * the first crossing of the surface within near..t_max.
+ */
+void px_terrain_trace(const px_terrain *T, double rx, double ry, long k_from, px_terrain_hit *h)
+{
+	memset(h, 0, sizeof *h);
+	h->k_pos = -1;
+	ray R;
+	const double (*m)[4] = T->Einv.m;
+	double de[3] = { rx, ry, 1 };
+	for (int i = 0; i < 3; i++) {
+		R.o[i] = m[i][3];
+		R.d[i] = m[i][0] * de[0] + m[i][1] * de[1] + m[i][2] * de[2];
+	}
+	R.tmax = T->back / sqrt(rx * rx + ry * ry + 1);
+	if (!(R.tmax > T->near) || !isfinite(R.tmax))
+		return;
+	double kk = ceil(log(R.tmax / T->near) / T->lq);
+	R.kmax = kk < 1 ? 1 : kk > 1e15 ? (long)1e15 : (long)kk;
+	long k = k_from > 0 ? k_from : 0;
+	if (k > R.kmax)
+		k = R.kmax;
+	int s0 = k_from > 0 ? 1 : 0;  /* sign of f at t_0: +1 above, -1 below, 0 not known yet */
+	long last = k - 1;            /* samples <= last have the sign s0 */
+	double p[3];
+	for (;;) {
+		double t = sample_t(T, &R, k);
+		double y = R.o[1] + t * R.d[1];
+		if (s0 >= 0 && y > T->hi) {
+			/* above every height: f > 0 here and, rising, ever after */
+			s0 = 1;
+			if (R.d[1] >= 0) {
+				h->k_pos = R.kmax - 1;
+				return;
+			}
+			double te = (T->hi - R.o[1]) / R.d[1];
+			double kj = floor(log(te / T->near) / T->lq) - 1;
+			last = k;
+			if (kj >= R.kmax) {
+				h->k_pos = R.kmax - 1;  /* enters the slab beyond t_max */
+				return;
+			}
+			if (kj > k + 1)
+				k = (long)kj;
+			else if (k >= R.kmax)
+				break;
+			else
+				k++;
+			continue;
+		}
+		if (s0 <= 0 && y < T->lo) {
+			s0 = -1;
+			if (R.d[1] <= 0)
+				return;       /* under the ground for good */
+			double te = (T->lo - R.o[1]) / R.d[1];
+			double kj = floor(log(te / T->near) / T->lq) - 1;
+			last = k;
+			if (kj >= R.kmax)
+				return;
+			if (kj > k + 1)
+				k = (long)kj;
+			else if (k >= R.kmax)
+				break;
+			else
+				k++;
+			continue;
+		}
+		double f = ray_f(T, &R, t, p);
+		h->evals++;
+		if (s0 == 0) {
+			if (f == 0) {
+				h->hit = 1;
+				h->t = t;
+				memcpy(h->p, p, sizeof p);
+				return;
+			}
+			s0 = f > 0 ? 1 : -1;
+		} else if (f == 0 || (f > 0) != (s0 > 0)) {
+			/* bracket [t_(k-1), t_k]: bisect */
+			double a = sample_t(T, &R, k - 1), b = t;
+			if (f != 0) {
+				for (int i = 0; i < PX_TERRAIN_BISECT; i++) {
+					double mid = 0.5 * (a + b), q[3];
+					double fm = ray_f(T, &R, mid, q);
+					h->evals++;
+					if (fm != 0 && (fm > 0) == (s0 > 0))
+						a = mid;
+					else
+						b = mid;
+				}
+				t = 0.5 * (a + b);
+				/* onto the surface: the shaders see y = h(x, z) exactly
+				 * (a flat sea at h = 0 stays at 0, not 0 +- the bisection's
+				 * last interval) */
+				p[1] -= ray_f(T, &R, t, p);
+			}
+			h->hit = 1;
+			h->t = t;
+			h->below = s0 < 0;
+			memcpy(h->p, p, sizeof p);
+			if (s0 > 0)
+				h->k_pos = k - 1 < R.kmax - 1 ? k - 1 : R.kmax - 1;
+			return;
+		}
+		last = k;
+		if (k >= R.kmax)
+			break;
+		k++;
+	}
+	if (s0 > 0)
+		h->k_pos = last < R.kmax - 1 ? last : R.kmax - 1;
+}
+
+/*
+ * px_terrain_normal - in: a hit. Out: n, the local unit normal of the
+ * field (-dh/dx, 1, -dh/dz) by central differences over one pixel
+ * footprint (t s / S local units), at the hit's octave count.
+ */
+void px_terrain_normal(const px_terrain *T, const px_terrain_hit *h, double n[3])
+{
+	double e = h->t * T->s / T->S;
+	double mag = fabs(h->p[0]) + fabs(h->p[2]);
+	if (!(e > 1e-9 * mag))
+		e = 1e-9 * mag;
+	if (!(e > 0) || !isfinite(e))
+		e = 1e-9;
+	double hx = (px_terrain_height(T, h->p[0] + e, h->p[2], h->t) - px_terrain_height(T, h->p[0] - e, h->p[2], h->t)) / (2 * e);
+	double hz = (px_terrain_height(T, h->p[0], h->p[2] + e, h->t) - px_terrain_height(T, h->p[0], h->p[2] - e, h->t)) / (2 * e);
+	if (!isfinite(hx))
+		hx = 0;
+	if (!isfinite(hz))
+		hz = 0;
+	double l = sqrt(hx * hx + 1 + hz * hz);
+	n[0] = -hx / l;
+	n[1] = 1 / l;
+	n[2] = -hz / l;
+}
+
+void px_terrain_opts_init(px_terrain_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->creep = PX_TERRAIN_CREEP;
+}
+
+/* ---- the frame ---- */
+
+static const px_surface terrain_default = { { 1, 1, 1 }, { 1, 1, 1 }, { 0, 0, 0 }, 1, { 0, 0, 0 } };
+
+/* One sbfast object ready to draw. */
+typedef struct {
+	int rec;
+	px_object o;
+	px_terrain T;
+	double nm[3][3];              /* local normal -> eye normal */
+	r_light light;
+	const px_surface *surf;
+	const px_shader_script *sh;   /* 3d_texture, or NULL */
+	const px_texfile *tsb;        /* 2d_texture, or NULL */
+	const px_texture **tex;       /* one per .tsb entry */
+	int dither;
+} t_obj;
+
+typedef struct {
+	const px_terrain_opts *opt;
+	const r_camera *cam;
+	const t_obj *ob;
+	const px_noise *noise;
+	int frame;
+	int w, h;
+	float *col, *z;               /* hit buffer: 3 floats and a depth per pixel; FLT_MAX no hit */
+	unsigned char *traced;
+	pthread_mutex_t mu;
+	int rows_done;
+	int coherent;
+} t_job;
+
+typedef struct {
+	t_job *job;
+	int y0, y1;
+	long rays, evals, hits;
+} t_band;
+
+/* The .tsb entry covering local plane point (x, z), its texel (u, v). */
+static int tsb_uv(const t_obj *ob, double x, double z, int *ent, double uv[2])
+{
+	for (uint32_t e = 0; e < ob->tsb->nent; e++) {
+		const px_texent *en = &ob->tsb->ent[e];
+		const px_texture *tx = ob->tex[e];
+		if (!tx || en->nuv < 4)
+			continue;
+		double P[4][3], V[3] = { x, z, 0 };
+		for (int c = 0; c < 4; c++) {
+			P[c][0] = en->uv[2 * c];
+			P[c][1] = en->uv[2 * c + 1];
+			P[c][2] = 0;
+		}
+		r_tex_corner_uv(P, V, tx->w, tx->h, uv);
+		if (en->how == PX_TEXMAP_COORD) {
+			double s = (uv[0] + 0.5) / tx->w, t = (uv[1] + 0.5) / tx->h;
+			if (!(s >= 0 && s <= 1 && t >= 0 && t <= 1))
+				continue;
+		}
+		*ent = (int)e;
+		return 1;
+	}
+	return 0;
+}
+
+/* The colour of a hit (see px-sbfast(1), SHADING). */
+static void shade_hit(const t_job *j, const px_terrain_hit *h, double rx, double ry, float col[3])
+{
+	const t_obj *ob = j->ob;
+	double nl[3];
+	px_terrain_normal(&ob->T, h, nl);
+	if (h->below)
+		for (int k = 0; k < 3; k++)
+			nl[k] = -nl[k];
+	px_vec3 N = px_v3_norm(px_v3(ob->nm[0][0] * nl[0] + ob->nm[0][1] * nl[1] + ob->nm[0][2] * nl[2],
+	                             ob->nm[1][0] * nl[0] + ob->nm[1][1] * nl[1] + ob->nm[1][2] * nl[2],
+	                             ob->nm[2][0] * nl[0] + ob->nm[2][1] * nl[1] + ob->nm[2][2] * nl[2]));
+	px_vec3 P = px_v3(rx * h->t, ry * h->t, h->t);
+	d_ctx d;
+	memset(&d, 0, sizeof d);
+	d.light = &ob->light;
+	d.surf = ob->surf;
+	float amb[3];
+	if (ob->sh) {
+		d.sh = ob->sh;
+		d.noise = j->noise;
+		d.frame = j->frame;
+		d.surfno = 1;
+		d.xf = ob->T.E;
+		d.ixf = ob->T.Einv;
+		d_shade_color(&d, P, N, h->p, col, amb);
+		return;
+	}
+	int e;
+	double uv[2];
+	if (ob->tsb && tsb_uv(ob, h->p[0], h->p[2], &e, uv)) {
+		/* footprint: texels per pixel from one footprint step in x and z */
+		double fp = h->t * ob->T.s / ob->T.S, u1[2], u2[2], rho = 0;
+		int e1;
+		d.tex = ob->tex[e];
+		if (tsb_uv(ob, h->p[0] + fp, h->p[2], &e1, u1) && e1 == e)
+			rho = fmax(rho, hypot(u1[0] - uv[0], u1[1] - uv[1]));
+		if (tsb_uv(ob, h->p[0], h->p[2] + fp, &e1, u2) && e1 == e)
+			rho = fmax(rho, hypot(u2[0] - uv[0], u2[1] - uv[1]));
+		d_tex_color(&d, P, N, uv[0], uv[1], rho, col, amb);
+		return;
+	}
+	double c[3];
+	r_light_eval(&ob->light, ob->surf, P, N, c);
+	for (int k = 0; k < 3; k++)
+		col[k] = r_tofloat(c[k]);
+}
+
+static double now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* Trace the band's rows bottom to top, column by column (coherence). */
+static void *band_work(void *arg)
+{
+	t_band *b = arg;
+	t_job *j = b->job;
+	const r_camera *cam = j->cam;
+	const t_obj *ob = j->ob;
+	for (int x = 0; x < j->w; x++) {
+		long kprev = -1;
+		double rx = (x + 0.5 - cam->cx) / cam->S;
+		for (int y = b->y1 - 1; y >= b->y0; y--) {
+			if (ob->dither && ((x + y) & 1))
+				continue;
+			double ry = (cam->cy - (y + 0.5)) / cam->S;
+			px_terrain_hit h;
+			long from = j->coherent && kprev > 0 ? kprev : 0;
+			px_terrain_trace(&ob->T, rx, ry, from, &h);
+			kprev = h.k_pos;
+			b->rays++;
+			b->evals += h.evals;
+			size_t i = (size_t)y * (size_t)j->w + (size_t)x;
+			j->traced[i] = 1;
+			float z = r_tofloat(h.t);
+			if (!h.hit || !(z < j->z[i]))
+				continue;
+			b->hits++;
+			j->z[i] = z;
+			shade_hit(j, &h, rx, ry, j->col + 3 * i);
+		}
+	}
+	if (j->opt->progress) {
+		pthread_mutex_lock(&j->mu);
+		j->rows_done += b->y1 - b->y0;
+		j->opt->progress(j->opt->progress_ctx, j->frame, j->rows_done, j->h);
+		pthread_mutex_unlock(&j->mu);
+	}
+	return NULL;
+}
+
+/*
+ * dither_fill - every untraced pixel whose traced 4-neighbours hit for at
+ * least half of them takes their average colour and average depth. Reads
+ * only traced pixels, so the order does not matter. Returns pixels filled.
+ */
+static long dither_fill(t_job *j)
+{
+	long n = 0;
+	int w = j->w, h = j->h;
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++) {
+			size_t i = (size_t)y * w + x;
+			if (j->traced[i])
+				continue;
+			static const int dx[4] = { -1, 1, 0, 0 }, dy[4] = { 0, 0, -1, 1 };
+			int have = 0, hits = 0;
+			double c[3] = { 0, 0, 0 }, z = 0;
+			for (int k = 0; k < 4; k++) {
+				int xx = x + dx[k], yy = y + dy[k];
+				if (xx < 0 || yy < 0 || xx >= w || yy >= h)
+					continue;
+				size_t q = (size_t)yy * w + xx;
+				if (!j->traced[q])
+					continue;
+				have++;
+				if (j->z[q] < FLT_MAX) {
+					hits++;
+					z += j->z[q];
+					for (int m = 0; m < 3; m++)
+						c[m] += j->col[3 * q + m];
+				}
+			}
+			if (!hits || 2 * hits < have)
+				continue;
+			j->z[i] = r_tofloat(z / hits);
+			for (int m = 0; m < 3; m++)
+				j->col[3 * i + m] = r_tofloat(c[m] / hits);
+			n++;
+		}
+	return n;
+}
+
+/* Draw one prepared object into r. 0 on out of memory. */
+static int draw_object(const px_terrain_opts *opt, const r_camera *cam, const t_obj *ob, const px_noise *noise,
+                       int frame, px_raster *r, px_terrain_stats *st)
+{
+	size_t npx = (size_t)r->w * (size_t)r->h;
+	t_job j;
+	memset(&j, 0, sizeof j);
+	j.opt = opt;
+	j.cam = cam;
+	j.ob = ob;
+	j.noise = noise;
+	j.frame = frame;
+	j.w = r->w;
+	j.h = r->h;
+	j.coherent = ob->T.coherent && !opt->no_coherence;
+	j.col = calloc(3 * (npx ? npx : 1), sizeof(float));
+	j.z = malloc((npx ? npx : 1) * sizeof(float));
+	j.traced = calloc(npx ? npx : 1, 1);
+	long n = opt->threads > 0 ? opt->threads : sysconf(_SC_NPROCESSORS_ONLN);
+	n = n < 1 ? 1 : n > 256 ? 256 : n;
+	if (n > r->h)
+		n = r->h > 0 ? r->h : 1;
+	t_band *bd = calloc((size_t)n, sizeof *bd);
+	pthread_t *th = calloc((size_t)n, sizeof *th);
+	char *started = calloc((size_t)n, 1);
+	int ok = j.col && j.z && j.traced && bd && th && started;
+	if (ok) {
+		for (size_t i = 0; i < npx; i++)
+			j.z[i] = FLT_MAX;
+		pthread_mutex_init(&j.mu, NULL);
+		for (long k = 0; k < n; k++) {
+			bd[k].job = &j;
+			bd[k].y0 = (int)((long)r->h * k / n);
+			bd[k].y1 = (int)((long)r->h * (k + 1) / n);
+		}
+		for (long k = 1; k < n; k++)
+			started[k] = pthread_create(&th[k], NULL, band_work, &bd[k]) == 0;
+		band_work(&bd[0]);
+		for (long k = 1; k < n; k++) {
+			if (started[k])
+				pthread_join(th[k], NULL);
+			else
+				band_work(&bd[k]);
+		}
+		pthread_mutex_destroy(&j.mu);
+		for (long k = 0; k < n; k++) {
+			st->rays += bd[k].rays;
+			st->evals += bd[k].evals;
+			st->hits += bd[k].hits;
+		}
+		st->threads = (int)n;
+		st->coherent |= j.coherent;
+		if (ob->dither)
+			st->filled += dither_fill(&j);
+		float *R = px_raster_plane(r, "R"), *G = px_raster_plane(r, "G"), *B = px_raster_plane(r, "B");
+		float *A = px_raster_plane(r, "A"), *Z = px_raster_plane(r, "Z");
+		for (size_t i = 0; i < npx; i++)
+			if (j.z[i] < Z[i]) {
+				Z[i] = j.z[i];
+				R[i] = j.col[3 * i];
+				G[i] = j.col[3 * i + 1];
+				B[i] = j.col[3 * i + 2];
+				A[i] = 1;
+				st->pixels++;
+			}
+	}
+	free(j.col);
+	free(j.z);
+	free(j.traced);
+	free(bd);
+	free(th);
+	free(started);
+	return ok;
+}
+
+static int obj_prim(const px_record *rec)
+{
+	if (rec->type != PX_REC_OBJECT || rec->len < 2)
+		return 0;
+	return rec->data[0] | rec->data[1] << 8;
+}
+
+static int decode(const px_frame *fr, int i, px_object *o, px_error *err)
+{
+	px_error e = { 0 };
+	if (!px_object_decode(fr->rec[i].data, fr->rec[i].len, fr->frame, o, &e)) {
+		px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: %s", fr->frame, i + 1, e.msg);
+		return 0;
+	}
+	return 1;
+}
+
+#define FAIL(...) do { px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: " __VA_ARGS__); return 0; } while (0)
+
+/* The height shader an sbfast names: its DREF (a shader name), else default_alt. */
+static const px_height_def *height_shader(const px_defs *defs, const px_frame *fr, int i, const px_object *o,
+                                          px_error *err)
+{
+	if (!o->displacement)
+		return px_height_lookup("default_alt");
+	const px_ref *ref = px_defs_ref(defs, o->displacement);
+	if (!ref || ref->kind != PX_REF_SHADER) {
+		px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: displacement names reference %lu, which is not a defined "
+		          "shader name", fr->frame, i + 1, (unsigned long)o->displacement);
+		return NULL;
+	}
+	const px_height_def *d = px_height_lookup(ref->path);
+	if (!d) {
+		const char *names[96];
+		int n = px_height_names(names, 96);
+		char hint[160];
+		px_lex_suggest(ref->path, names, n, hint, sizeof hint);
+		px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: unknown displacement shader '%s'%s", fr->frame, i + 1,
+		          ref->path, hint);
+	}
+	return d;
+}
+
+/* Prepare record i (an sbfast) into ob. 0 with err on bad input. */
+static int prepare(px_render_state *st, const px_defs *defs, const px_frame *fr, int i, const r_camera *cam,
+                   const r_light *light, const px_noise *noise, t_obj *ob, px_error *err)
+{
+	int fn = fr->frame;
+	memset(ob, 0, sizeof *ob);
+	ob->rec = i;
+	if (!decode(fr, i, &ob->o, err))
+		return 0;
+	const px_object *o = &ob->o;
+	if (!px_shade_allowed(PX_SBFAST, o->shade))
+		FAIL("shade %s is not allowed for sbfast (palex only)", fn, i + 1, px_shade_name(o->shade));
+	const px_height_def *d = height_shader(defs, fr, i, o, err);
+	if (!d)
+		return 0;
+	px_height_param hp;
+	memset(&hp, 0, sizeof hp);
+	hp.noise = noise;
+	hp.frame = fn;
+	if (!(o->octaves >= 1 && o->octaves <= PX_HEIGHT_MAX_OCTAVES))
+		FAIL("octaves %g is out of range (1 to %d)", fn, i + 1, o->octaves, PX_HEIGHT_MAX_OCTAVES);
+	if (!(o->lacunarity > 1 && o->lacunarity <= 1000))
+		FAIL("lacunarity %g is out of range (above 1, at most 1000)", fn, i + 1, o->lacunarity);
+	if (!(o->h >= 0 && o->h <= 10))
+		FAIL("h %g is out of range (0 to 10)", fn, i + 1, o->h);
+	if (!px_height_prepare(&hp, o->h, o->lacunarity, o->octaves))
+		FAIL("h, lacunarity or octaves out of range", fn, i + 1);
+	if (!(o->back > 0) || !isfinite(o->back))
+		FAIL("back %g must be a positive distance", fn, i + 1, o->back);
+	if (o->material) {
+		const px_material *m = px_defs_material(defs, o->material);
+		if (!m)
+			FAIL("sbfast names material %lu, which is not defined", fn, i + 1, (unsigned long)o->material);
+		ob->surf = &m->base;
+	} else {
+		ob->surf = &terrain_default;
+	}
+	px_mat4 M = px_object_matrix(o);
+	px_mat4 E = px_m4_mul(cam->view, M);
+	/* the creep factor is set by the caller after prepare (px_terrain_frame) */
+	ob->dither = (o->flags & PX_F_DITHER) != 0;
+	px_error e = { 0 };
+	if (o->tex3d) {
+		ob->sh = r_tex_script(st, defs, o->tex3d, &e);
+		if (!ob->sh) {
+			px_seterr(err, e.status ? e.status : PX_EXIT_INPUT, "frame %d: record %d: %s", fn, i + 1, e.msg);
+			return 0;
+		}
+	} else if (o->tex2d) {
+		ob->tsb = r_tex_file(st, defs, o->tex2d, PX_REF_TSB, &e);
+		if (!ob->tsb) {
+			px_seterr(err, e.status ? e.status : PX_EXIT_INPUT, "frame %d: record %d: %s", fn, i + 1, e.msg);
+			return 0;
+		}
+		ob->tex = calloc(ob->tsb->nent ? ob->tsb->nent : 1, sizeof *ob->tex);
+		if (!ob->tex) {
+			px_seterr(err, PX_EXIT_IO, "out of memory");
+			return 0;
+		}
+		for (uint32_t k = 0; k < ob->tsb->nent; k++) {
+			ob->tex[k] = r_tex_named(st, 0, ob->tsb->ent[k].name, fn, &e);
+			if (!ob->tex[k]) {
+				px_seterr(err, e.status ? e.status : PX_EXIT_INPUT, "frame %d: record %d: %s", fn, i + 1, e.msg);
+				return 0;
+			}
+		}
+	}
+	ob->T.E = E;
+	ob->T.shader = d;
+	ob->T.hp = hp;
+	r_normal_matrix(&E, ob->nm);
+	px_vec3 ce = px_v3(E.m[0][3], E.m[1][3], E.m[2][3]);
+	r_light_for_object(light, ce, &ob->light);
+	return 1;
+}
+
+int px_terrain_frame(const px_terrain_opts *opt, px_render_state *st, px_defs *defs, px_frame *fr, px_raster *r,
+                     px_terrain_stats *stats, px_error *err)
+{
+	double t0 = now();
+	memset(stats, 0, sizeof *stats);
+	if (!px_raster_plane(r, "R") || !px_raster_plane(r, "G") || !px_raster_plane(r, "B") ||
+	    !px_raster_plane(r, "A") || !px_raster_plane(r, "Z")) {
+		px_seterr(err, PX_EXIT_INTERNAL, "frame %d: raster lacks one of the planes R G B A Z", fr->frame);
+		return 0;
+	}
+	int nsb = 0;
+	for (int i = 0; i < fr->n; i++)
+		nsb += obj_prim(&fr->rec[i]) == PX_SBFAST;
+	if (!nsb) {
+		stats->seconds = now() - t0;
+		return 1;
+	}
+	/* the first camera and the first non-beam light, as px-raster */
+	px_object cam, light;
+	int have_cam = 0, have_light = 0;
+	for (int i = 0; i < fr->n && !(have_cam && have_light); i++) {
+		int prim = obj_prim(&fr->rec[i]);
+		if (prim == PX_CAMERA && !have_cam) {
+			if (!decode(fr, i, &cam, err))
+				return 0;
+			have_cam = 1;
+		} else if (prim == PX_LIGHT && !have_light) {
+			if (!decode(fr, i, &light, err))
+				return 0;
+			int t = light.light_type;
+			if (t == PX_LIGHT_FAR || t == PX_LIGHT_POINT || t == PX_LIGHT_SIMPLE_FAR || t == PX_LIGHT_SIMPLE_POINT)
+				have_light = 1;
+		}
+	}
+	if (!have_cam)
+		px_object_init(&cam, PX_CAMERA);
+	if (!have_light)
+		px_object_init(&light, PX_LIGHT);
+	r_camera c;
+	int up_fixed;
+	if (!r_camera_setup(&c, &cam, r->w, r->h, fr->frame, &up_fixed, err))
+		return 0;
+	if (up_fixed && opt->warn) {
+		char msg[160];
+		snprintf(msg, sizeof msg, "frame %d: camera up is parallel to the view direction; "
+		         "using the world axis least parallel to it", fr->frame);
+		opt->warn(opt->warn_ctx, msg);
+	}
+	r_light l;
+	r_light_setup(&l, &light, &c);
+	const px_noise *noise = r_tex_noise(st, err);
+	if (!noise)
+		return 0;
+	t_obj *obs = calloc((size_t)nsb, sizeof *obs);
+	if (!obs) {
+		px_seterr(err, PX_EXIT_IO, "out of memory for frame %d", fr->frame);
+		return 0;
+	}
+	int n = 0, ok = 1;
+	for (int i = 0; i < fr->n && ok; i++) {
+		if (obj_prim(&fr->rec[i]) != PX_SBFAST)
+			continue;
+		t_obj *ob = &obs[n++];
+		ok = prepare(st, defs, fr, i, &c, &l, noise, ob, err);
+		if (ok) {
+			px_mat4 E = ob->T.E;
+			const px_height_def *d = ob->T.shader;
+			px_height_param hp = ob->T.hp;
+			if (!px_terrain_setup(&ob->T, d, &hp, &E, c.S, c.near, ob->o.back, opt->creep > 0 ? opt->creep : PX_TERRAIN_CREEP)) {
+				px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: sbfast transform is singular or not finite",
+				          fr->frame, i + 1);
+				ok = 0;
+			}
+		}
+	}
+	/* validated: now draw (an error above left r unchanged) */
+	for (int k = 0; k < n && ok; k++) {
+		if (!draw_object(opt, &c, &obs[k], noise, fr->frame, r, stats)) {
+			px_seterr(err, PX_EXIT_IO, "out of memory drawing frame %d", fr->frame);
+			ok = 0;
+		}
+		stats->objects++;
+	}
+	if (ok) {
+		int j = 0, k = 0;
+		for (int i = 0; i < fr->n; i++) {
+			if (k < n && obs[k].rec == i) {
+				free(fr->rec[i].data);
+				k++;
+			} else {
+				fr->rec[j++] = fr->rec[i];
+			}
+		}
+		fr->n = j;
+	}
+	for (int k = 0; k < n; k++)
+		free(obs[k].tex);
+	free(obs);
+	stats->seconds = now() - t0;
+	return ok;
+}

@@ -1,0 +1,212 @@
+# tests: px-sbfast
+# requires: px-parse px-raster px-dump px-compare px-encode
+load helper
+
+# flat W H [ATTR...]: a flat_alt plane under a level camera at height 1
+flat() {
+	local w=$1 h=$2
+	shift 2
+	{
+		printf 'list\nframe_count 1\nobject_count 2\ncamera {\n\tlocation 0 1 0\n\tcoa 0 1 -1\n}\n'
+		printf 'sbfast {\n\tdisplacement flat_alt\n'
+		for a in "$@"; do printf '\t%s\n' "$a"; done
+		printf '}\n'
+	} >flat.list
+	px-parse flat.list | px-sbfast -q -x "$w" -y "$h"
+}
+
+# no_header STREAM: the stream without its text header (which records the command line)
+no_header() {
+	local n
+	n=$(grep -a -b -m1 '^$' "$1" | cut -d: -f1)
+	tail -c +$((n + 2)) "$1"
+}
+
+@test "px-sbfast: flat terrain: horizon at the centre row, depths from the geometry" {
+	flat 8 6 >out.pxs
+	run px-dump -s out.pxs
+	# S = 3 / tan(22.5 deg); the rows below the centre, ry = -(y + 0.5 - 3) / S, hit
+	# the plane 1 below the eye at eye depth t = 1 / -ry = S / (y + 0.5 - 3)
+	read -r tmin tmax tmean < <(awk 'BEGIN { S = 3 / (sin(3.14159265358979/8) / cos(3.14159265358979/8));
+		printf "%.4f %.4f %.4f\n", S / 2.5, S / 0.5, (S / 0.5 + S / 1.5 + S / 2.5) / 3 }')
+	z=$(grep 'PLNE Z' <<<"$output")
+	echo "$z; expected min $tmin max $tmax mean $tmean"
+	read -r zmin zmax zmean zcount < <(awk '{ print $4, $6, $8, $10 }' <<<"$z")
+	[ "$zcount" -eq 24 ]                       # 3 rows of 8: the lower half
+	awk -v a="$zmin" -v b="$tmin" 'BEGIN { exit !(a - b < 1e-3 && b - a < 1e-3) }'
+	awk -v a="$zmax" -v b="$tmax" 'BEGIN { exit !(a - b < 1e-3 && b - a < 1e-3) }'
+	awk -v a="$zmean" -v b="$tmean" 'BEGIN { exit !(a - b < 1e-3 && b - a < 1e-3) }'
+	# lit by the default far light (0 0 -1), the plane's normal is at right
+	# angles to it: ambient 0.3 times the white default surface
+	[[ "$output" == *"PLNE R min 0 max 0.3 "* ]]
+}
+
+@test "px-sbfast: the horizon of a tall raster is its centre row; back cuts the far rows" {
+	flat 4 40 >out.pxs
+	px-dump -s out.pxs | grep -q 'PLNE Z .* count 80 '
+	# back 20: a row hits where t = S / (y + 0.5 - 20) <= 20 / |dir| ~ 20 (S = 48.28)
+	flat 4 40 "back 20" >b.pxs
+	n=$(awk 'BEGIN { S = 20 / (sin(3.14159265358979/8) / cos(3.14159265358979/8)); n = 0;
+		for (y = 20; y < 40; y++) { ry = (y + 0.5 - 20) / S; if (1 / ry * sqrt(1 + ry * ry) <= 20) n++ } print 4 * n }')
+	px-dump -s b.pxs | grep "PLNE Z"
+	px-dump -s b.pxs | grep -q "PLNE Z .* count $n "
+}
+
+@test "px-sbfast: px-raster and px-sbfast in either order give the same picture" {
+	cp "$EX"/terrain.list "$EX"/terrain.ilm "$EX"/box.ilm .
+	cp -r "$EX"/textures .
+	px-parse terrain.list | px-sbfast -q -x 160 -y 120 | px-raster -q -x 160 -y 120 >a.pxs
+	px-parse terrain.list | px-raster -q -x 160 -y 120 | px-sbfast -q -x 160 -y 120 >b.pxs
+	px-dump -s a.pxs | grep -q 'PLNE A min 0 max 1'
+	run px-compare -t 1e-6 a.pxs b.pxs
+	echo "$output"
+	[ "$status" -eq 0 ]
+	# and the sphere shows: the composed picture differs from the terrain alone
+	px-parse terrain.list | px-sbfast -q -x 160 -y 120 >t.pxs
+	run px-compare -t 1e-3 a.pxs t.pxs
+	[ "$status" -ne 0 ]
+}
+
+@test "px-sbfast: -j 1 and -j 2 write the same bytes; two runs are identical" {
+	cp "$EX"/terrain.list "$EX"/terrain.ilm "$EX"/box.ilm .
+	cp -r "$EX"/textures .
+	px-parse terrain.list >s.pxs
+	px-sbfast -q -x 120 -y 90 -j 1 s.pxs >j1.pxs
+	px-sbfast -q -x 120 -y 90 -j 2 s.pxs >j2.pxs
+	px-sbfast -q -x 120 -y 90 -j 2 s.pxs >j2b.pxs
+	no_header j1.pxs >a
+	no_header j2.pxs >b
+	cmp a b
+	cmp j2.pxs j2b.pxs
+}
+
+@test "px-sbfast: column coherence (-C off) gives the same bytes as the plain creep" {
+	cp "$EX"/terrain.list "$EX"/terrain.ilm "$EX"/box.ilm .
+	cp -r "$EX"/textures .
+	px-parse terrain.list >s.pxs
+	px-sbfast -v -x 120 -y 90 s.pxs 2>v1 >c.pxs
+	px-sbfast -v -C -x 120 -y 90 s.pxs 2>v2 >p.pxs
+	grep -q 'column coherence on' v1
+	grep -q 'column coherence off' v2
+	no_header c.pxs >a
+	no_header p.pxs >b
+	cmp a b
+	# and it did less work: fewer height evaluations
+	e1=$(sed 's/.* rays, \([0-9]*\) height.*/\1/' v1)
+	e2=$(sed 's/.* rays, \([0-9]*\) height.*/\1/' v2)
+	[ "$e1" -lt "$e2" ]
+}
+
+@test "px-sbfast: dither stays close to the full render" {
+	cp "$EX"/terrain.list "$EX"/terrain.ilm "$EX"/box.ilm .
+	cp -r "$EX"/textures .
+	px-parse terrain.list | px-sbfast -q -x 160 -y 120 >full.pxs
+	sed 's/^\tback 300/\tback 300\n\tdither/' terrain.list >d.list
+	grep -q dither d.list
+	px-parse d.list | px-sbfast -v -x 160 -y 120 2>v >d.pxs
+	grep -q '[1-9][0-9]* dither-filled' v
+	run px-compare -t 0.08 full.pxs d.pxs
+	echo "$output"
+	[ "$status" -eq 0 ]
+	run px-compare -t 1e-6 full.pxs d.pxs
+	[ "$status" -ne 0 ]
+}
+
+@test "px-sbfast: a frame without sbfast gets an empty raster; an input raster is kept" {
+	printf 'list\nframe_count 1\nobject_count 1\ncamera {\n\tlocation 0 0 5\n}\n' >e.list
+	px-parse e.list | px-sbfast -q -x 16 -y 8 | px-dump -s >d
+	grep -q 'RAST 16x8 samples 1 planes R G B A Z' d
+	grep -q 'PLNE A min 0 max 0 ' d
+	px-parse e.list | px-sbfast -q -x 16 -y 8 -s 2 | px-dump -s | grep -q 'RAST 32x16 samples 2'
+	# sbfast records are consumed; camera stays
+	flat 8 6 | px-dump >f
+	! grep -q 'OBJ sbfast' f
+	grep -q 'OBJ camera' f
+}
+
+@test "px-sbfast: -s 2 samples the same terrain (reduced, close to -s 1)" {
+	flat 16 12 >a.pxs
+	px-parse flat.list | px-sbfast -q -x 16 -y 12 -s 2 >b.pxs
+	px-dump -s b.pxs | grep -q 'RAST 32x24 samples 2'
+	run px-compare -t 0.05 a.pxs b.pxs
+	echo "$output"
+	[ "$status" -eq 0 ]
+}
+
+@test "px-sbfast: unknown displacement shader, with a suggestion" {
+	run --separate-stderr flat 8 6 "displacement defualt_alt"
+	fails_with 1 "px-sbfast: frame 1: record 3: unknown displacement shader 'defualt_alt' (did you mean 'default_alt'?)"
+}
+
+@test "px-sbfast: octaves, h and lacunarity out of range" {
+	run --separate-stderr flat 8 6 "octaves 0.5"
+	fails_with 1 "px-sbfast: frame 1: record 3: octaves 0.5 is out of range (1 to 128)"
+	run --separate-stderr flat 8 6 "octaves 129"
+	fails_with 1 "octaves 129 is out of range"
+	run --separate-stderr flat 8 6 "h 11"
+	fails_with 1 "px-sbfast: frame 1: record 3: h 11 is out of range (0 to 10)"
+	run --separate-stderr flat 8 6 "lacunarity 1"
+	fails_with 1 "px-sbfast: frame 1: record 3: lacunarity 1 is out of range"
+}
+
+@test "px-sbfast: a .tsb or .3dt that turned bad after parsing" {
+	cp "$EX"/textures/check.png .
+	printf '1\nrepeat check.png 0 0 1 0 1 1 0 1\n' >t.tsb
+	printf 'ALL 1\n1\nterrain SURFACE\n0\n' >t.3dt
+	flat 8 6 "2d_texture t.tsb" >/dev/null
+	px-parse flat.list >s.pxs
+	printf '1\nrepeat' >t.tsb
+	run --separate-stderr px-sbfast -x 8 -y 6 s.pxs
+	fails_with 1 "px-sbfast: frame 1: record 4: t.tsb:"
+	flat 8 6 "3d_texture t.3dt" >/dev/null
+	px-parse flat.list >s.pxs
+	printf 'ALL 1\n1\nnosuch SURFACE\n0\n' >t.3dt
+	run --separate-stderr px-sbfast -x 8 -y 6 s.pxs
+	fails_with 1 "px-sbfast: frame 1: record 4: "
+	[[ "$stderr" == *nosuch* ]]
+}
+
+@test "px-sbfast: usage errors" {
+	run --separate-stderr px-sbfast -c 0 /dev/null
+	fails_with 1 "px-sbfast: -c '0': expected a number from 0.05 to 100"
+	run --separate-stderr px-sbfast -j 0 /dev/null
+	fails_with 1 "px-sbfast: -j '0': expected a whole number from 1 to 256"
+	run --separate-stderr px-sbfast -k
+	fails_with 1 "px-sbfast: unknown option '-k'"
+	run --separate-stderr px-sbfast a b
+	fails_with 1 "more than one input file"
+	run --separate-stderr px-sbfast /nonexistent
+	fails_with 1 "px-sbfast: /nonexistent: No such file or directory"
+	run px-sbfast -h
+	[ "$status" -eq 0 ]
+	[[ "$output" == *"-c F"* ]]
+	run px-sbfast --version
+	[ "$status" -eq 0 ]
+}
+
+@test "px-sbfast: the raster size of an input raster must match -x/-y" {
+	flat 8 6 >a.pxs
+	run --separate-stderr px-sbfast -x 10 -y 6 a.pxs
+	fails_with 1 "the input raster is 8x6, but -x 10 -y 6 was asked for"
+}
+
+@test "examples/terrain.list renders like its golden image" {
+	# tests/golden/terrain.png (320x240) was looked at: a black sky above a
+	# level horizon at the centre row; green hills with sandy shores and
+	# flat blue water (sea level, exactly 0) in the valleys, grey rock slopes, snow on the far
+	# peaks; the teal sphere (px-raster) sits in the left valley, its lower
+	# part hidden behind the near slope (the shared depth test), lit from
+	# the upper right like the hills.
+	cd "$EX"
+	px-parse terrain.list | px-sbfast -q -x 320 -y 240 | px-raster -q -x 320 -y 240 | px-aa -ae |
+		px-encode -png "$T/out"
+	run px-compare -t 0.004 -m 0.05 "$T/out.00000.png" "$ROOT/tests/golden/terrain.png"
+	echo "$output"
+	[ "$status" -eq 0 ]
+	# a coarse creep moves ridge outlines: measurably different
+	px-parse terrain.list | px-sbfast -q -x 320 -y 240 -c 40 | px-raster -q -x 320 -y 240 | px-aa -ae |
+		px-encode -png "$T/coarse"
+	run px-compare -t 0.0005 "$T/coarse.00000.png" "$ROOT/tests/golden/terrain.png"
+	echo "$output"
+	[ "$status" -ne 0 ]
+}
