@@ -84,11 +84,11 @@ static void say(void *ctx, const char *msg)
 	px_warn("%s", msg);
 }
 
-/* Progress on a terminal: frame and rows finished, overwritten in place. */
-static void progress(void *ctx, int frame, int rows_done, int rows)
+/* Progress on a terminal: frame and columns finished, overwritten in place. */
+static void progress(void *ctx, int frame, int done, int cols)
 {
 	(void)ctx;
-	fprintf(stderr, "\r%s: frame %d: %d/%d rows%s", px_prog, frame, rows_done, rows, rows_done >= rows ? "\n" : "");
+	fprintf(stderr, "\r%s: frame %d: %d/%d columns%s", px_prog, frame, done, cols, done >= cols ? "\n" : "");
 }
 
 static px_writer *open_output(px_reader *rd)

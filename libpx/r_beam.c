@@ -142,12 +142,15 @@ static void map_triangle(r_beam *b, const m_vert *v0, const m_vert *v1, const m_
 	int x0 = lx < 0 ? 0 : (int)floor(lx), x1 = hx > n ? n : (int)ceil(hx);
 	int y0 = ly < 0 ? 0 : (int)floor(ly), y1 = hy > n ? n : (int)ceil(hy);
 	double ia = 1 / area;
+	/* barycentric weights are affine in the texel centre: step them
+	 * along each row from the exact value at its first texel */
+	double d0x = -(v2->y - v1->y) * ia, d1x = -(v0->y - v2->y) * ia;
 	for (int y = y0; y < y1; y++) {
-		double py = y + 0.5;
-		for (int x = x0; x < x1; x++) {
-			double px = x + 0.5;
-			double l0 = ((v1->x - px) * (v2->y - py) - (v2->x - px) * (v1->y - py)) * ia;
-			double l1 = ((v2->x - px) * (v0->y - py) - (v0->x - px) * (v2->y - py)) * ia;
+		double py = y + 0.5, px = x0 + 0.5;
+		double l0 = ((v1->x - px) * (v2->y - py) - (v2->x - px) * (v1->y - py)) * ia;
+		double l1 = ((v2->x - px) * (v0->y - py) - (v0->x - px) * (v2->y - py)) * ia;
+		float *row = &b->depth[(size_t)y * (size_t)n];
+		for (int x = x0; x < x1; x++, l0 += d0x, l1 += d1x) {
 			double l2 = 1 - l0 - l1;
 			if (l0 < 0 || l1 < 0 || l2 < 0)
 				continue;
@@ -155,10 +158,9 @@ static void map_triangle(r_beam *b, const m_vert *v0, const m_vert *v1, const m_
 			double z = b->point ? 1 / w : w;
 			if (!(z >= 0) || !isfinite(z))
 				continue;
-			float *t = &b->depth[(size_t)y * (size_t)n + (size_t)x];
 			float fz = z > FLT_MAX ? FLT_MAX : (float)z;
-			if (fz < *t)
-				*t = fz;
+			if (fz < row[x])
+				row[x] = fz;
 		}
 	}
 }

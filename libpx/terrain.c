@@ -1,7 +1,7 @@
 /*
  * terrain.c - the sbfast ray creeper (see terrain.h) and the frame
  * driver: objects prepared (shader, fractal block, bounds, transform,
- * material, textures), rays traced per band of rows into a hit buffer,
+ * material, textures), rays traced per band of columns into a hit buffer,
  * dither fill, then the buffer composited into the raster with a strict
  * depth test (z < Z), so px-raster and px-sbfast meet in one z-buffer.
  */
@@ -264,13 +264,13 @@ typedef struct {
 	float *col, *z;               /* hit buffer: 3 floats and a depth per pixel; FLT_MAX no hit */
 	unsigned char *traced;
 	pthread_mutex_t mu;
-	int rows_done;
+	int cols_done;
 	int coherent;
 } t_job;
 
 typedef struct {
 	t_job *job;
-	int y0, y1;
+	int x0, x1;                   /* the band's columns */
 	long rays, evals, hits;
 } t_band;
 
@@ -355,17 +355,18 @@ static double now(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-/* Trace the band's rows bottom to top, column by column (coherence). */
+/* Trace the band's columns, each bottom to top (coherence runs along a
+ * column, so bands of whole columns keep all of it at any -j). */
 static void *band_work(void *arg)
 {
 	t_band *b = arg;
 	t_job *j = b->job;
 	const r_camera *cam = j->cam;
 	const t_obj *ob = j->ob;
-	for (int x = 0; x < j->w; x++) {
+	for (int x = b->x0; x < b->x1; x++) {
 		long kprev = -1;
 		double rx = (x + 0.5 - cam->cx) / cam->S;
-		for (int y = b->y1 - 1; y >= b->y0; y--) {
+		for (int y = j->h - 1; y >= 0; y--) {
 			if (ob->dither && ((x + y) & 1))
 				continue;
 			double ry = (cam->cy - (y + 0.5)) / cam->S;
@@ -387,8 +388,8 @@ static void *band_work(void *arg)
 	}
 	if (j->opt->progress) {
 		pthread_mutex_lock(&j->mu);
-		j->rows_done += b->y1 - b->y0;
-		j->opt->progress(j->opt->progress_ctx, j->frame, j->rows_done, j->h);
+		j->cols_done += b->x1 - b->x0;
+		j->opt->progress(j->opt->progress_ctx, j->frame, j->cols_done, j->w);
 		pthread_mutex_unlock(&j->mu);
 	}
 	return NULL;
@@ -456,8 +457,8 @@ static int draw_object(const px_terrain_opts *opt, const r_camera *cam, const t_
 	j.traced = calloc(npx ? npx : 1, 1);
 	long n = opt->threads > 0 ? opt->threads : sysconf(_SC_NPROCESSORS_ONLN);
 	n = n < 1 ? 1 : n > 256 ? 256 : n;
-	if (n > r->h)
-		n = r->h > 0 ? r->h : 1;
+	if (n > r->w)
+		n = r->w > 0 ? r->w : 1;
 	t_band *bd = calloc((size_t)n, sizeof *bd);
 	pthread_t *th = calloc((size_t)n, sizeof *th);
 	char *started = calloc((size_t)n, 1);
@@ -468,8 +469,8 @@ static int draw_object(const px_terrain_opts *opt, const r_camera *cam, const t_
 		pthread_mutex_init(&j.mu, NULL);
 		for (long k = 0; k < n; k++) {
 			bd[k].job = &j;
-			bd[k].y0 = (int)((long)r->h * k / n);
-			bd[k].y1 = (int)((long)r->h * (k + 1) / n);
+			bd[k].x0 = (int)((long)r->w * k / n);
+			bd[k].x1 = (int)((long)r->w * (k + 1) / n);
 		}
 		for (long k = 1; k < n; k++)
 			started[k] = pthread_create(&th[k], NULL, band_work, &bd[k]) == 0;

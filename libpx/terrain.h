@@ -83,7 +83,7 @@ typedef struct {
 	double creep;                 /* c > 0 */
 	int no_coherence;             /* -C */
 	int threads;                  /* 0 = online cores */
-	void (*progress)(void *ctx, int frame, int rows_done, int rows);
+	void (*progress)(void *ctx, int frame, int cols_done, int cols); /* bands of columns */
 	void *progress_ctx;
 	void (*warn)(void *ctx, const char *msg);
 	void *warn_ctx;
