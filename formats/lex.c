@@ -168,6 +168,19 @@ int px_tok_number(const px_tok *t, double *v)
 	return 1;
 }
 
+/* 1 when t spells a NaN or an infinity ("nan", "-inf", "Infinity", ...)
+ * rather than a finite number too large (1e400 overflows to inf too, but
+ * is out of range). */
+int px_tok_nonfinite(const px_tok *t)
+{
+	const char *s = t->text;
+	if (t->kind != PX_TOK_WORD)
+		return 0;
+	if (*s == '+' || *s == '-')
+		s++;
+	return !strncasecmp(s, "nan", 3) || !strncasecmp(s, "inf", 3);
+}
+
 /* A word that starts like a keyword is taken as the next attribute, so
  * the message says an argument is missing rather than malformed. */
 static int wordlike(const px_tok *t)
@@ -186,7 +199,8 @@ int px_lex_numbers(px_lex *lx, const char *what, int n, double *v, px_error *err
 		if (r == 1)
 			continue;
 		if (r < 0)
-			return px_lex_error(err, lx, &t, "number out of range: %s", px_tok_desc(&t, d, sizeof d));
+			return px_lex_error(err, lx, &t, "%s: %s", px_tok_nonfinite(&t) ? "not a finite number" : "number out of range",
+			                    px_tok_desc(&t, d, sizeof d));
 		if (wordlike(&t) && !(t.kind == PX_TOK_WORD && (!strncasecmp(t.text, "nan", 3) || !strncasecmp(t.text, "inf", 3))))
 			return px_lex_error(err, lx, &t, "%s needs %d number%s, found %s", what, n,
 			                    n == 1 ? "" : "s", px_tok_desc(&t, d, sizeof d));

@@ -8,7 +8,8 @@
  *   px_lex_fits(lx, count, tokens)        1 if count entries of tokens each can fit
  *   px_tok_is(tok, kw)                    a word equal to kw, case-insensitively
  *   px_tok_desc(tok, buf, n)              "'word'" or "end of file", for messages
- *   px_tok_number(tok, &v)                1 number, 0 not a number, -1 out of range
+ *   px_tok_number(tok, &v)                1 number, 0 not a number, -1 out of range (or not finite)
+ *   px_tok_nonfinite(tok)                 1 when tok spells nan or inf (for the message)
  *   px_lex_numbers(lx, what, n, v, err)   n numbers for attribute what
  *   px_lex_int(lx, what, lo, hi, v, err)  an integer in lo..hi
  *   px_lex_name(lx, what, tok, err)       a word or quoted token (a file name)
@@ -70,6 +71,7 @@ int px_lex_fits(const px_lex *lx, uint64_t count, unsigned tokens);
 int px_tok_is(const px_tok *t, const char *kw);
 const char *px_tok_desc(const px_tok *t, char *buf, size_t n);
 int px_tok_number(const px_tok *t, double *v);
+int px_tok_nonfinite(const px_tok *t);
 int px_lex_numbers(px_lex *lx, const char *what, int n, double *v, px_error *err);
 int px_lex_int(px_lex *lx, const char *what, long lo, long hi, long *v, px_error *err);
 int px_lex_name(px_lex *lx, const char *what, px_tok *t, px_error *err);

@@ -294,7 +294,7 @@ only_files() {
 @test "error: bad slider and BYU contents carry file:line:col" {
 	printf '0 0 -1 2\n3\n0 0 0\nnan 1 0\n1 0 0\n' >n.sld
 	run --separate-stderr convert n.sld
-	fails_with 1 "convert: n.sld:4:1: number out of range: 'nan'"
+	fails_with 1 "convert: n.sld:4:1: not a finite number: 'nan'"
 	printf '0 0 -1 2\n3\n0 0 0\n1e999 1 0\n1 0 0\n' >i.sld
 	run --separate-stderr convert i.sld
 	fails_with 1 "convert: i.sld:4:1: number out of range"

@@ -28,3 +28,12 @@ fails_with() {
 		return 1
 	fi
 }
+
+# num_msg VALUE: how the number readers refuse VALUE: "not a finite number"
+# for a NaN or an infinity spelled out, "number out of range" otherwise.
+num_msg() {
+	case "${1#[+-]}" in
+	[nN][aA][nN]* | [iI][nN][fF]*) echo "not a finite number" ;;
+	*) echo "number out of range" ;;
+	esac
+}

@@ -177,7 +177,7 @@ geosphere { translate 1 1.2.3 0 }'
 		scene t.list "list frame_count 1 object_count 1
 geosphere { axis 1 1 $v }"
 		run --separate-stderr px-parse t.list
-		fails_with 1 "t.list:2:22: number out of range: '$v'"
+		fails_with 1 "t.list:2:22: $(num_msg "$v"): '$v'"
 	done
 }
 

@@ -99,10 +99,10 @@ finite_render() { # STREAM: px-raster makes only finite planes of every frame
 	for m in nan inf 1e308; do
 		script 3 q.evt "$m"
 		run --separate-stderr anitroll t.cnt
-		fails_with 1 "anitroll: t.cnt:4:24: number out of range: '$m'"
+		fails_with 1 "anitroll: t.cnt:4:24: $(num_msg "$m"): '$m'"
 	done
 	printf '1\nb quaternion 2 0 2 0\n 0 0 0\n nan 0 0\n' > q.evt
 	script 3 q.evt
 	run --separate-stderr anitroll t.cnt
-	fails_with 1 "anitroll: q.evt:4:2: number out of range: 'nan'"
+	fails_with 1 "anitroll: q.evt:4:2: not a finite number: 'nan'"
 }

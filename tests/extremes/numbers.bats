@@ -2,8 +2,9 @@
 # requires: px-parse px-raster px-dump
 load ../bats/helper
 
-# px-list(5): numbers are whole strtod tokens; NaN, infinities, hexadecimal
-# floats and magnitudes above 1e18 are refused with "number out of range",
+# px-list(5): numbers are whole strtod tokens; NaN and infinities are
+# refused with "not a finite number", hexadecimal floats and magnitudes
+# above 1e18 with "number out of range",
 # subnormal values are kept as written. The data files (.spg, .ilm, .sp)
 # read numbers the same way.
 
@@ -15,7 +16,7 @@ camera_with() { # VALUE: a scene whose camera location holds VALUE
 	for v in nan NaN inf -inf infinity 1e308 -1e308 1.1e18 0x1p3; do
 		camera_with "$v"
 		run --separate-stderr px-parse n.list
-		fails_with 1 "px-parse: n.list:4:23: number out of range: '$v'"
+		fails_with 1 "px-parse: n.list:4:23: $(num_msg "$v"): '$v'"
 	done
 }
 
@@ -41,12 +42,12 @@ camera_with() { # VALUE: a scene whose camera location holds VALUE
 	printf '3 1 0\n0 0 0\nnan 1 0\n1 0 0\n3 1 2 3\n' > b.spg
 	printf 'list\nframe_count 1\nobject_count 1\npolygon { file b.spg shade wfbw }\n' > p.list
 	run --separate-stderr px-parse p.list
-	fails_with 1 "px-parse: b.spg:3:1: number out of range: 'nan'"
+	fails_with 1 "px-parse: b.spg:3:1: not a finite number: 'nan'"
 
 	printf 'KA 0 0 0\nKD 0 inf 0\nKS 0 0 0\nSPECN 1\nLUM 0 0 0\nno_of_sides 0\n' > b.ilm
 	printf 'list\nframe_count 1\nobject_count 1\ngeosphere { shade constant b.ilm }\n' > q.list
 	run --separate-stderr px-parse q.list
-	fails_with 1 "px-parse: b.ilm:2:6: number out of range: 'inf'"
+	fails_with 1 "px-parse: b.ilm:2:6: not a finite number: 'inf'"
 
 	{ echo 4 4; for i in 0 1 2 3; do for j in 0 1 2 3; do
 		if [ $i = 2 ] && [ $j = 1 ]; then echo "$j 1e308 $i"; else echo "$j 0 $i"; fi; done; done; } > b.sp

@@ -287,7 +287,7 @@ shifted() {
 		printf 'mono\n1\n1 coord 0 %s 0 16 16 16 16 0 g.ppm\n' "$v" > n.tex
 		square n.tex
 		run --separate-stderr px-parse t.list
-		fails_with 1 "px-parse: n.tex:3:11: number out of range: '$v'"
+		fails_with 1 "px-parse: n.tex:3:11: $(num_msg "$v"): '$v'"
 	done
 }
 
