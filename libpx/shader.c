@@ -1,4 +1,5 @@
 /* shader.c - the shader registry and .3dt scripts (see shader.h). */
+#include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -137,14 +138,33 @@ const px_shader_use *px_shader_surface(const px_shader_script *s, uint32_t surf,
 	return found;
 }
 
+int px_shader_apply(const px_shader_def *d, px_shader_param *p)
+{
+	double keep[4][3];
+	memcpy(keep[0], p->in, sizeof keep[0]);
+	memcpy(keep[1], p->normal, sizeof keep[1]);
+	memcpy(keep[2], p->out, sizeof keep[2]);
+	memcpy(keep[3], p->add, sizeof keep[3]);
+	int ok = d->fn(p);
+	for (int k = 0; k < 3 && ok; k++)
+		ok = isfinite(p->in[k]) && isfinite(p->normal[k]) && isfinite(p->out[k]) && isfinite(p->add[k]);
+	if (!ok) {
+		memcpy(p->in, keep[0], sizeof keep[0]);
+		memcpy(p->normal, keep[1], sizeof keep[1]);
+		memcpy(p->out, keep[2], sizeof keep[2]);
+		memcpy(p->add, keep[3], sizeof keep[3]);
+	}
+	return ok;
+}
+
 void px_shader_run(const px_shader_script *s, uint32_t surf, int kind, px_shader_param *p)
 {
 	for (uint32_t i = 0; i < s->nglobal; i++)
 		if (s->global[i].kind == kind)
-			s->global[i].def->fn(p);
+			px_shader_apply(s->global[i].def, p);
 	uint32_t n;
 	const px_shader_use *u = px_shader_surface(s, surf, &n);
 	for (uint32_t i = 0; i < n; i++)
 		if (u[i].kind == kind)
-			u[i].def->fn(p);
+			px_shader_apply(u[i].def, p);
 }

@@ -10,6 +10,7 @@
  *   px_shader_script_build(tf, s, err)    a parsed .3dt -> shaders resolved by name
  *   px_shader_script_free(s)
  *   px_shader_surface(s, surf, &n)        surface surf's own list (NULL, n = 0: none)
+ *   px_shader_apply(def, p)               run one shader; on failure or a non-finite result p is restored (0)
  *   px_shader_run(s, surf, kind, p)       the global list, then surf's own, shaders of kind, in order
  *
  * How the renderer uses them, per pixel of a surface with a 3d_texture:
@@ -103,6 +104,11 @@ extern const px_shader_def px_shaders_atmosphere[]; /* shaders_atmos.c */
 int px_shader_script_build(const void *tf, px_shader_script *s, px_error *err);
 void px_shader_script_free(px_shader_script *s);
 const px_shader_use *px_shader_surface(const px_shader_script *s, uint32_t surf, uint32_t *n);
+/* Runs d on p. When it returns 0 or leaves a non-finite number in in,
+ * normal, out or add, those four are put back as they were and 0 is
+ * returned: a failing shader (built in or from a library) never reaches
+ * the pixel. */
+int px_shader_apply(const px_shader_def *d, px_shader_param *p);
 void px_shader_run(const px_shader_script *s, uint32_t surf, int kind, px_shader_param *p);
 
 #endif

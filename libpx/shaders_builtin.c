@@ -20,8 +20,12 @@ static void renorm(double n[3])
  * floor(y) + floor(z) is odd, out *= 0.2. */
 static int checker(px_shader_param *p)
 {
-	long c = (long)floor(p->in[0]) + (long)floor(p->in[1]) + (long)floor(p->in[2]);
-	if (c & 1)
+	/* parity by fmod, not a cast: any finite coordinate is valid (from
+	 * 2^53 on every double is an even integer) */
+	double c = 0;
+	for (int k = 0; k < 3; k++)
+		c += fabs(fmod(floor(p->in[k]), 2.0));
+	if (fmod(c, 2.0) == 1)
 		for (int k = 0; k < 3; k++)
 			p->out[k] *= 0.2;
 	return 1;
@@ -55,12 +59,13 @@ static int wood(px_shader_param *p)
  * direction (taken to eye space) by 0.25 cos(8 |in|), then is renormalised. */
 static int wave(px_shader_param *p)
 {
-	double d = sqrt(p->in[0] * p->in[0] + p->in[1] * p->in[1] + p->in[2] * p->in[2]);
-	if (!(d > 0))
+	/* hypot: |in| without overflow (1e300 is a valid point) */
+	double d = hypot(hypot(p->in[0], p->in[1]), p->in[2]);
+	if (!(d > 0) || !isfinite(8 * d))
 		return 1;
-	double g = 0.25 * cos(8 * d), r[3];
+	double g = 0.25 * cos(8 * d), r[3], u[3] = { p->in[0] / d, p->in[1] / d, p->in[2] / d };
 	for (int k = 0; k < 3; k++)
-		r[k] = (p->xform[k][0] * p->in[0] + p->xform[k][1] * p->in[1] + p->xform[k][2] * p->in[2]) / d;
+		r[k] = p->xform[k][0] * u[0] + p->xform[k][1] * u[1] + p->xform[k][2] * u[2];
 	renorm(r);
 	for (int k = 0; k < 3; k++)
 		p->normal[k] += g * r[k];

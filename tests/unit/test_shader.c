@@ -143,3 +143,50 @@ TEST(shader_register_adds_a_name)
 	CHECK_NEAR(p.normal[0] * p.normal[0] + p.normal[1] * p.normal[1] + p.normal[2] * p.normal[2], 1, 1e-12);
 	CHECK(fabs(p.normal[0]) > 0);
 }
+
+/* a shader that breaks the block: NaN into out, inf into the normal */
+static int breaks(px_shader_param *p)
+{
+	p->out[0] = NAN;
+	p->normal[1] = INFINITY;
+	p->in[2] = 7;
+	return 1;
+}
+
+static int refuses(px_shader_param *p)
+{
+	p->out[1] = 123;
+	return 0;
+}
+
+TEST(shader_apply_restores_a_failing_shader)
+{
+	static const px_shader_def b = { "unit_breaks", PX_SHADER_SURFACE, breaks, NULL, "" };
+	static const px_shader_def r = { "unit_refuses", PX_SHADER_SURFACE, refuses, NULL, "" };
+	px_shader_param p;
+	memset(&p, 0, sizeof p);
+	p.in[2] = 1;
+	p.normal[2] = -1;
+	p.out[0] = p.out[1] = p.out[2] = 0.5;
+	px_shader_param keep = p;
+	CHECK_EQ_INT(px_shader_apply(&b, &p), 0);
+	CHECK(!memcmp(&p, &keep, sizeof p));
+	CHECK_EQ_INT(px_shader_apply(&r, &p), 0);
+	CHECK(!memcmp(&p, &keep, sizeof p));
+	static const px_shader_def t = { "unit_twice2", PX_SHADER_SURFACE, twice, NULL, "" };
+	CHECK_EQ_INT(px_shader_apply(&t, &p), 1);
+	CHECK_NEAR(p.out[1], 1, 0);
+	/* checker and wave at the largest coordinates: no overflow, no UB */
+	memset(&p, 0, sizeof p);
+	for (int k = 0; k < 4; k++)
+		p.xform[k][k] = 1;
+	p.in[0] = -5.4e307; p.in[1] = 1.7e308; p.in[2] = 3.5;
+	p.normal[2] = -1;
+	p.out[0] = p.out[1] = p.out[2] = 1;
+	keep = p;
+	CHECK_EQ_INT(px_shader_apply(px_shader_lookup("wave"), &p), 1);
+	CHECK(!memcmp(&p, &keep, sizeof p)); /* 8 |in| overflows: wave leaves it alone */
+	CHECK_EQ_INT(px_shader_apply(px_shader_lookup("checker"), &p), 1);
+	/* floor(3.5) = 3 is odd, the huge ones are even: darkened */
+	CHECK_NEAR(p.out[0], 0.2, 1e-15);
+}
