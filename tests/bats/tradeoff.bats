@@ -1,20 +1,24 @@
-# tests: px-raster px-aa (the accuracy side of the speed-against-accuracy report)
-# requires: px-parse px-raster px-aa px-compare
+# tests: px-raster px-sbfast px-aa (the accuracy side of the speed-against-accuracy report)
+# requires: px-parse px-raster px-sbfast px-aa px-compare px-dump
 load helper
 
 # Small versions of the reference scenes of tests/bench/tradeoff (same
 # generator, tests/bench/scenes/gen): 160x120, the mesh a 101 x 101 vertex
 # grid (20,000 triangles). Each setting's RMS error against the reference
 # render (phong, raycast on every primitive that allows it, -s 8 reduced by
-# px-aa's box filter; textures with their mipmaps) must stay under its bound: the bound is the value
-# measured when the bound was written (the comment next to it) times 1.1
-# plus 0.0005, rounded up to 3 digits, so a regression in accuracy fails
-# make check. Timing is never asserted.
+# px-aa's box filter; textures with their mipmaps; on the terrain px-sbfast
+# -c 0.5 -s 8 reduced by the box filter, the scene's attributes) must stay
+# under its bound: the bound is the value measured when the bound was
+# written (the comment next to it) times 1.1 plus 0.0005, rounded up to 3
+# digits, so a regression in accuracy fails make check. Timing is never
+# asserted.
 
 W=160 H=120
 GEN="$ROOT/tests/bench/scenes/gen"
 
-# bounds: scene|setting|shade|raycast|light|px-raster options|px-aa options (- none)|RMS bound
+# bounds: scene|setting|shade|raycast|light|stage options|px-aa options (- none)|RMS bound|sbfast attributes
+# (the stage: px-raster, or px-sbfast on the terrain, as `stage` in the
+# generator says; the attributes, terrain only, replace the scene's)
 bounds() {
 	sed -e 's/[ \t]*#.*//' -e '/^$/d' -e 's/^[ \t]*//' <<'ROWS'
 	# gallery: setting|shade|raycast|light|px-raster options|px-aa options|bound
@@ -129,6 +133,20 @@ bounds() {
 	textured|-ni|phong||full|-ni|-|0.0364	# measured 0.0326
 	textured|-ni -s 2|phong||full|-ni -s 2||0.018	# measured 0.0158
 	textured|-ni -s 4|phong||full|-ni -s 4||0.0104	# measured 0.00896
+	# terrain: setting|shade|raycast|light|px-sbfast options|px-aa options|bound|attributes
+	terrain|default|palex||full||-|0.0527|	# measured 0.0474
+	terrain|dither|palex||full||-|0.0511|dither	# measured 0.0459
+	terrain|octaves 4|palex||full||-|0.0527|octaves 4	# measured 0.0474
+	terrain|octaves 8|palex||full||-|0.0527|octaves 8	# measured 0.0474
+	terrain|octaves 16|palex||full||-|0.0527|octaves 16	# measured 0.0474
+	terrain|back 150|palex||full||-|0.0621|back 150	# measured 0.056
+	terrain|-c 1|palex||full|-c 1|-|0.044|	# measured 0.0395
+	terrain|-c 4|palex||full|-c 4|-|0.0616|	# measured 0.0555
+	terrain|-c 8|palex||full|-c 8|-|0.0737|	# measured 0.0665
+	terrain|-C|palex||full|-C|-|0.0527|	# measured 0.0474
+	terrain|px-aa -ae|palex||full||-ae|0.0576|	# measured 0.0519
+	terrain|-s 2|palex||full|-s 2||0.0187|	# measured 0.0165
+	terrain|-s 4|palex||full|-s 4||0.0075|	# measured 0.00636
 ROWS
 }
 
@@ -137,22 +155,22 @@ prepare() { # SCENE: the scene's template and data files in $T
 	if [ "$1" = mesh ]; then gen_mesh . 101; else "gen_$1" .; fi
 }
 
-stream() { # SCENE SHADE RAY LIGHT > stream
+stream() { # SCENE SHADE RAY LIGHT [ATTRS] > stream
 	local pl=point fl=far
 	[ "$4" = simple ] && pl=simple_point fl=simple_far
-	variant "$1.tmpl" "$2" "$3" "$pl" "$fl" > v.list
+	variant "$1.tmpl" "$2" "$3" "$pl" "$fl" "${5:-}" > v.list
 	px-parse -q v.list
 }
 
 reference() { # SCENE > ref.pxs
-	stream "$1" phong raycast full | px-raster -q -x $W -y $H -s 8 | px-aa -q -r box
+	stream "$1" phong raycast full | $(stage "$1") -q -x $W -y $H $(reference_opts "$1") | px-aa -q -r box
 }
 
-render() { # SCENE SHADE RAY LIGHT RASTER AA > stream
+render() { # SCENE SHADE RAY LIGHT STAGE-OPTS AA ATTRS > stream
 	if [ "$6" = - ]; then
-		stream "$1" "$2" "$3" "$4" | px-raster -q -x $W -y $H $5
+		stream "$1" "$2" "$3" "$4" "$7" | $(stage "$1") -q -x $W -y $H $5
 	else
-		stream "$1" "$2" "$3" "$4" | px-raster -q -x $W -y $H $5 | px-aa -q $6
+		stream "$1" "$2" "$3" "$4" "$7" | $(stage "$1") -q -x $W -y $H $5 | px-aa -q $6
 	fi
 }
 
@@ -164,10 +182,10 @@ check_scene() { # SCENE: every setting of it under its bound
 	local sc=$1 n=0 bad=0
 	prepare "$sc"
 	reference "$sc" > ref.pxs
-	while IFS='|' read -r s name shade ray light ropt aopt bound; do
+	while IFS='|' read -r s name shade ray light ropt aopt bound attr; do
 		[ "$s" = "$sc" ] || continue
 		n=$((n + 1))
-		render "$sc" "$shade" "$ray" "$light" "$ropt" "$aopt" > out.pxs
+		render "$sc" "$shade" "$ray" "$light" "$ropt" "$aopt" "$attr" > out.pxs
 		if ! px-compare -q -t "$bound" ref.pxs out.pxs; then
 			echo "$sc, $name: RMS $(rms ref.pxs out.pxs) exceeds its bound $bound"
 			bad=$((bad + 1))
@@ -175,11 +193,13 @@ check_scene() { # SCENE: every setting of it under its bound
 		# keep the RMS for the ordering checks
 		printf '%s\t%s\n' "$name" "$(rms ref.pxs out.pxs)" >> rms.txt
 	done < <(bounds)
-	[ "$n" -ge 18 ]
+	[ "$n" -ge 13 ]
 	[ "$bad" -eq 0 ]
+	get() { awk -F'\t' -v n="$1" '$1 == n { print $2 }' rms.txt; }
+	if [ "$sc" = terrain ]; then check_terrain; return; fi
+	[ "$n" -ge 18 ]
 	# what the knobs promise, whatever the bounds: more samples are more
 	# accurate, and raycast depth is never worse than the z-buffer's
-	get() { awk -F'\t' -v n="$1" '$1 == n { print $2 }' rms.txt; }
 	awk -v a="$(get '-s 4')" -v b="$(get '-s 2')" -v c="$(get default)" -v r="$(get raycast)" \
 		'BEGIN { if (!(a < b && b < c && r <= c * 1.001 && c > 0.005)) { print "-s 4 " a ", -s 2 " b ", default " c ", raycast " r; exit 1 } }'
 	# and where there are textures, mipmaps beat point lookups at every
@@ -187,6 +207,18 @@ check_scene() { # SCENE: every setting of it under its bound
 	[ "$sc" = textured ] || return 0
 	awk -v d="$(get default)" -v n="$(get -ni)" -v s2="$(get '-s 2')" -v n2="$(get '-ni -s 2')" -v s4="$(get '-s 4')" -v n4="$(get '-ni -s 4')" \
 		'BEGIN { if (!(n > 1.2 * d && n2 > s2 && n4 > s4)) { print "-ni " n " / " d ", -ni -s 2 " n2 " / " s2 ", -ni -s 4 " n4 " / " s4; exit 1 } }'
+}
+
+check_terrain() { # what px-sbfast's knobs promise, whatever the bounds
+	# -C is a pure speed knob: exactly the default's error (and picture)
+	[ "$(get -C)" = "$(get default)" ]
+	render terrain palex "" full "" - "" > def.pxs
+	render terrain palex "" full -C - "" > nocoh.pxs
+	cmp <(sed '1,/^$/d' def.pxs) <(sed '1,/^$/d' nocoh.pxs)
+	# more samples are more accurate; a smaller creep step is never worse
+	# than a larger one (thin ridges), and the default is not already exact
+	awk -v a="$(get '-s 4')" -v b="$(get '-s 2')" -v c="$(get default)" -v c1="$(get '-c 1')" -v c8="$(get '-c 8')" \
+		'BEGIN { if (!(a < b && b < c && c1 <= c * 1.001 && c <= c8 * 1.001 && c > 0.005)) { print "-s 4 " a ", -s 2 " b ", default " c ", -c 1 " c1 ", -c 8 " c8; exit 1 } }'
 }
 
 @test "tradeoff: gallery, every setting within its error bound" {
@@ -209,13 +241,19 @@ check_scene() { # SCENE: every setting of it under its bound
 	check_scene textured
 }
 
+@test "tradeoff: the terrain (px-sbfast), every setting within its error bound" {
+	check_scene terrain
+}
+
 @test "tradeoff: the reference render is deterministic, byte for byte, on 1 and 2 threads" {
-	for sc in gallery spheres textured; do
+	local st ro
+	for sc in gallery spheres textured terrain; do
 		prepare $sc
+		st=$(stage $sc) ro=$(reference_opts $sc)
 		stream $sc phong raycast full > in.pxs
-		px-raster -q -j 1 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > a.pxs
-		px-raster -q -j 1 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > b.pxs
-		px-raster -q -j 2 -x $W -y $H -s 8 in.pxs | px-aa -q -r box > c.pxs
+		$st -q -j 1 -x $W -y $H $ro in.pxs | px-aa -q -r box > a.pxs
+		$st -q -j 1 -x $W -y $H $ro in.pxs | px-aa -q -r box > b.pxs
+		$st -q -j 2 -x $W -y $H $ro in.pxs | px-aa -q -r box > c.pxs
 		cmp a.pxs b.pxs
 		# the streams record their command lines, which differ in -j: compare the records
 		cmp <(sed '1,/^$/d' a.pxs) <(sed '1,/^$/d' c.pxs)
