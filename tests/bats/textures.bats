@@ -509,8 +509,8 @@ print(" ".join(str(v * 255) for v in col))' "$@"
 }
 
 @test "examples: the shader galleries render like their goldens" {
-	# tests/golden/shaders.png (320x240, examples/shaders.list: all 21
-	# built-in surface shaders (and fog), one raycast sphere each, in the order of
+	# tests/golden/shaders.png (320x240, examples/shaders.list: 21 spheres: all 20
+	# built-in surface shaders and fog, one raycast sphere each, in the order of
 	# the file's comment) and tests/golden/atmosphere.png (the four
 	# atmosphere shaders, a receding column of spheres each) were looked
 	# at: every sphere shows its shader's pattern (checker squares, wood
