@@ -3,7 +3,8 @@
 #   make -C examples out/box.done    one scene
 #   make -C examples SIZE="-x 320 -y 240"
 # Each scene goes through real pipes: px-parse | px-raster | px-encode
-# (terrain.list: px-parse | px-sbfast | px-raster | px-aa | px-encode).
+# (terrain.list: px-parse | px-sbfast | px-raster | px-aa | px-encode;
+# heights.list: px-parse | px-sbfast | px-aa | px-encode).
 SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
 .DELETE_ON_ERROR:
@@ -28,6 +29,12 @@ out/terrain.done: terrain.list terrain.ilm box.ilm textures/terrain.3dt $(PX_BIN
 	@mkdir -p out
 	$(PX_BIN)/px-parse terrain.list | $(PX_BIN)/px-sbfast -q $(SIZE) | $(PX_BIN)/px-raster $(SIZE) | \
 		$(PX_BIN)/px-aa -ae | $(PX_BIN)/px-encode -png out/terrain
+	@touch $@
+
+# the four height shaders, one frame each: px-sbfast alone
+out/heights.done: heights.list terrain.ilm textures/terrain.3dt $(PX_BIN)/px-sbfast
+	@mkdir -p out
+	$(PX_BIN)/px-parse heights.list | $(PX_BIN)/px-sbfast -q $(SIZE) | $(PX_BIN)/px-aa -ae | $(PX_BIN)/px-encode -png out/heights
 	@touch $@
 
 # every stage: 2x2 supersampling reduced by px-aa, then a background

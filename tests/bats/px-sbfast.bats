@@ -210,3 +210,28 @@ no_header() {
 	echo "$output"
 	[ "$status" -ne 0 ]
 }
+
+@test "examples/heights.list shows each height shader in its own frame" {
+	cd "$EX"
+	px-parse heights.list | px-sbfast -q -x 80 -y 60 >"$T/h.pxs"
+	px-dump -d "$T/h.pxs" >"$T/d"
+	[ "$(grep -c 'RAST 80x60' "$T/d")" -eq 4 ]
+	! grep 'PLNE' "$T/d" | grep -v 'nan 0 inf 0'
+	# every frame differs from the others (four different terrains; x_alt
+	# is default_alt below the sea level too, so frames 1 and 2 differ there)
+	px-encode -ppm - <"$T/h.pxs" >"$T/all.ppm"
+	python3 - "$T/all.ppm" <<'PY'
+import sys
+d = open(sys.argv[1], "rb").read()
+n = 80 * 60 * 3
+frames = []
+i = 0
+while i < len(d):
+    j = d.index(b"255\n", i) + 4
+    frames.append(d[j:j + n]); i = j + n
+assert len(frames) == 4, len(frames)
+for a in range(4):
+    for b in range(a + 1, 4):
+        assert frames[a] != frames[b], (a, b)
+PY
+}
