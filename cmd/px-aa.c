@@ -143,11 +143,7 @@ int main(int argc, char **argv)
 			px_die_err(&err);
 		if (!w && !(w = px_writer_open(stdout, "stdout", px_reader_header(r), px_cmdline(), &err)))
 			px_die_err(&err);
-		write_records(w, fr.pre, fr.npre, &err);
-		if (!px_write_frame_begin(w, fr.frame, &err))
-			px_die_err(&err);
-		write_records(w, fr.rec, fr.n, &err);
-		if (!px_raster_write(w, ras, &err) || !px_write_frame_end(w, &err))
+		if (!px_raster_write_frame(w, &fr, fr.n, ras, &err))
 			px_die_err(&err);
 		px_raster_free(ras);
 		if (progress)

@@ -209,7 +209,7 @@ int main(int argc, char **argv)
 		combine(&c, in, rs, canvas, &fit);
 		if (!w && !(w = px_writer_open(stdout, "stdout", &hdr, px_cmdline(), &err)))
 			px_die_err(&err);
-		if (!px_composite_write_frame(w, &in[0].cur, at, rs[0], &err))
+		if (!px_raster_write_frame(w, &in[0].cur, at, rs[0], &err))
 			px_die_err(&err);
 		for (int i = 0; i < c.n; i++) {
 			px_raster_free(rs[i]);

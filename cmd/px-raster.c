@@ -150,15 +150,7 @@ static px_writer *open_output(px_reader *rd)
 
 static void write_frame(px_writer *w, px_frame *fr, const px_raster *r, px_error *err)
 {
-	for (int i = 0; i < fr->npre; i++)
-		if (!px_write_record(w, fr->pre[i].type, fr->pre[i].data, fr->pre[i].len, err))
-			px_die_err(err);
-	if (!px_write_frame_begin(w, fr->frame, err))
-		px_die_err(err);
-	for (int i = 0; i < fr->n; i++)
-		if (!px_write_record(w, fr->rec[i].type, fr->rec[i].data, fr->rec[i].len, err))
-			px_die_err(err);
-	if (!px_raster_write(w, r, err) || !px_write_frame_end(w, err))
+	if (!px_raster_write_frame(w, fr, fr->n, r, err))
 		px_die_err(err);
 }
 

@@ -13,7 +13,6 @@
  *   px_cinput_read(in, err)                   read the frame announced, look past it
  *   px_cinput_agree(in, n, err)               every input announces the frame input 1 does
  *   px_cinput_close(in)
- *   px_composite_write_frame(w, fr, at, r, err)   fr's records with r inserted at record at
  *
  * Rasters follow raster.h: R G B premultiplied by A (coverage), Z the
  * eye-space depth with PX_Z_EMPTY where nothing was drawn. A combine
@@ -90,10 +89,5 @@ int px_cinput_read(px_cinput *in, px_error *err);
  * err: "input 2 (b.pxs) has frame 4 where input 1 has frame 3". */
 int px_cinput_agree(const px_cinput *in, int n, px_error *err);
 void px_cinput_close(px_cinput *in);
-
-/* Write fr (its pre records, FRAM, records, FEND) with the raster r
- * written in place of record index at (0 <= at <= fr->n). */
-int px_composite_write_frame(px_writer *w, const px_frame *fr, int at, const px_raster *r,
-                             px_error *err);
 
 #endif

@@ -116,20 +116,44 @@ static double now(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-static int obj_prim(const px_record *rec)
+int r_obj_prim(const px_record *rec)
 {
 	if (rec->type != PX_REC_OBJECT || rec->len < 2)
 		return 0;
 	return rec->data[0] | rec->data[1] << 8;
 }
 
-static int decode(const px_frame *fr, int i, px_object *o, px_error *err)
+int r_decode(const px_frame *fr, int i, px_object *o, px_error *err)
 {
 	px_error e = { 0 };
 	if (!px_object_decode(fr->rec[i].data, fr->rec[i].len, fr->frame, o, &e)) {
 		px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: %s", fr->frame, i + 1, e.msg);
 		return 0;
 	}
+	return 1;
+}
+
+int r_frame_view(const px_frame *fr, px_object *cam, px_object *light, px_error *err)
+{
+	int have_cam = 0, have_light = 0;
+	for (int i = 0; i < fr->n && !(have_cam && have_light); i++) {
+		int prim = r_obj_prim(&fr->rec[i]);
+		if (prim == PX_CAMERA && !have_cam) {
+			if (!r_decode(fr, i, cam, err))
+				return 0;
+			have_cam = 1;
+		} else if (prim == PX_LIGHT && !have_light) {
+			if (!r_decode(fr, i, light, err))
+				return 0;
+			int t = light->light_type;
+			if (t == PX_LIGHT_FAR || t == PX_LIGHT_POINT || t == PX_LIGHT_SIMPLE_FAR || t == PX_LIGHT_SIMPLE_POINT)
+				have_light = 1;
+		}
+	}
+	if (!have_cam)
+		px_object_init(cam, PX_CAMERA);
+	if (!have_light)
+		px_object_init(light, PX_LIGHT);
 	return 1;
 }
 
@@ -653,9 +677,9 @@ static int beams_setup(const px_render_opts *opt, px_render_state *st, px_defs *
 		return 1;
 	int n = 0;
 	for (int i = 0; i < fr->n; i++)
-		if (obj_prim(&fr->rec[i]) == PX_LIGHT) {
+		if (r_obj_prim(&fr->rec[i]) == PX_LIGHT) {
 			px_object o;
-			if (!decode(fr, i, &o, err))
+			if (!r_decode(fr, i, &o, err))
 				return 0;
 			if (!is_beam(o.light_type))
 				continue;
@@ -717,27 +741,9 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 		px_seterr(err, PX_EXIT_INTERNAL, "frame %d: raster lacks one of the planes R G B A Z", fr->frame);
 		return 0;
 	}
-	/* the first camera and the first non-beam light */
 	px_object cam, light;
-	int have_cam = 0, have_light = 0;
-	for (int i = 0; i < fr->n && !(have_cam && have_light); i++) {
-		int prim = obj_prim(&fr->rec[i]);
-		if (prim == PX_CAMERA && !have_cam) {
-			if (!decode(fr, i, &cam, err))
-				return 0;
-			have_cam = 1;
-		} else if (prim == PX_LIGHT && !have_light) {
-			if (!decode(fr, i, &light, err))
-				return 0;
-			int t = light.light_type;
-			if (t == PX_LIGHT_FAR || t == PX_LIGHT_POINT || t == PX_LIGHT_SIMPLE_FAR || t == PX_LIGHT_SIMPLE_POINT)
-				have_light = 1;
-		}
-	}
-	if (!have_cam)
-		px_object_init(&cam, PX_CAMERA);
-	if (!have_light)
-		px_object_init(&light, PX_LIGHT);
+	if (!r_frame_view(fr, &cam, &light, err))
+		return 0;
 	int up_fixed;
 	if (!r_camera_setup(&f.cam, &cam, r->w, r->h, fr->frame, &up_fixed, err))
 		return 0;
@@ -756,7 +762,7 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 		OOM("");
 	int cap = 0;
 	for (int i = 0; i < fr->n; i++)
-		cap += rendered_here(obj_prim(&fr->rec[i]));
+		cap += rendered_here(r_obj_prim(&fr->rec[i]));
 	f.items = calloc((size_t)cap + 1, sizeof *f.items);
 	size_t npx = (size_t)r->w * (size_t)r->h;
 	f.amb = malloc(3 * sizeof(float) * (npx ? npx : 1));
@@ -764,7 +770,7 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 	if (!ok)
 		px_seterr(err, PX_EXIT_IO, "out of memory for frame %d", fr->frame);
 	for (int i = 0; i < fr->n && ok; i++) {
-		int prim = obj_prim(&fr->rec[i]);
+		int prim = r_obj_prim(&fr->rec[i]);
 		if (!prim)
 			continue;
 		if (!rendered_here(prim)) {
@@ -774,7 +780,7 @@ static int render_into(const px_render_opts *opt, px_render_state *st, px_defs *
 		}
 		px_object o;
 		int culled;
-		ok = decode(fr, i, &o, err) && prepare(&pp, i, &o, &f.items[f.nitems], &culled, err);
+		ok = r_decode(fr, i, &o, err) && prepare(&pp, i, &o, &f.items[f.nitems], &culled, err);
 		if (!ok)
 			break;
 		used[i] = 1;

@@ -233,3 +233,20 @@ int px_raster_take(px_frame *fr, px_raster **out, px_error *err)
 	*out = r;
 	return 1;
 }
+
+int px_raster_write_frame(px_writer *w, const px_frame *fr, int at, const px_raster *r,
+                          px_error *err)
+{
+	for (int i = 0; i < fr->npre; i++)
+		if (!px_write_record(w, fr->pre[i].type, fr->pre[i].data, fr->pre[i].len, err))
+			return 0;
+	if (!px_write_frame_begin(w, fr->frame, err))
+		return 0;
+	for (int i = 0; i <= fr->n; i++) {
+		if (i == at && r && !px_raster_write(w, r, err))
+			return 0;
+		if (i < fr->n && !px_write_record(w, fr->rec[i].type, fr->rec[i].data, fr->rec[i].len, err))
+			return 0;
+	}
+	return px_write_frame_end(w, err);
+}

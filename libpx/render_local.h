@@ -8,6 +8,8 @@
  *   r_camera_outcode(cam, p)          bit k set when eye point p is outside frustum plane k
  *   r_camera_project(cam, p, v)       eye point (z >= near) -> screen vertex
  *   r_camera_sphere_out(cam, c, r)    1 when the eye sphere (c, r) lies outside the frustum
+ *   r_obj_prim(rec) / r_decode(fr, i, o, err)  an OBJ record's primitive / the object
+ *   r_frame_view(fr, cam, light, err) the frame's first camera and first non-beam light (else defaults)
  *   r_light_setup(l, o, cam)          light in eye space
  *   r_light_for_object(l, c, out)     the light an object at eye point c sees (simple_ lights)
  *   r_light_eval(l, s, P, N, out)     colour at eye point P with unit normal N
@@ -274,6 +276,9 @@ typedef struct {
 	int oom;
 } r_ctx;
 
+int r_obj_prim(const px_record *rec);
+int r_decode(const px_frame *fr, int i, px_object *o, px_error *err);
+int r_frame_view(const px_frame *fr, px_object *cam, px_object *light, px_error *err);
 int r_camera_setup(r_camera *c, const px_object *o, int w, int h, int frame, int *up_fixed, px_error *err);
 unsigned r_camera_outcode(const r_camera *c, const double p[3]);
 void r_camera_project(const r_camera *c, const double p[3], d_vert *v);

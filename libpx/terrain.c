@@ -512,23 +512,6 @@ static int draw_object(const px_terrain_opts *opt, const r_camera *cam, const t_
 	return ok;
 }
 
-static int obj_prim(const px_record *rec)
-{
-	if (rec->type != PX_REC_OBJECT || rec->len < 2)
-		return 0;
-	return rec->data[0] | rec->data[1] << 8;
-}
-
-static int decode(const px_frame *fr, int i, px_object *o, px_error *err)
-{
-	px_error e = { 0 };
-	if (!px_object_decode(fr->rec[i].data, fr->rec[i].len, fr->frame, o, &e)) {
-		px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: %s", fr->frame, i + 1, e.msg);
-		return 0;
-	}
-	return 1;
-}
-
 #define FAIL(...) do { px_seterr(err, PX_EXIT_INPUT, "frame %d: record %d: " __VA_ARGS__); return 0; } while (0)
 
 /* The height shader an sbfast names: its DREF (a shader name), else default_alt. */
@@ -562,7 +545,7 @@ static int prepare(px_render_state *st, const px_defs *defs, const px_frame *fr,
 	int fn = fr->frame;
 	memset(ob, 0, sizeof *ob);
 	ob->rec = i;
-	if (!decode(fr, i, &ob->o, err))
+	if (!r_decode(fr, i, &ob->o, err))
 		return 0;
 	const px_object *o = &ob->o;
 	if (!px_shade_allowed(PX_SBFAST, o->shade))
@@ -643,32 +626,15 @@ int px_terrain_frame(const px_terrain_opts *opt, px_render_state *st, px_defs *d
 	}
 	int nsb = 0;
 	for (int i = 0; i < fr->n; i++)
-		nsb += obj_prim(&fr->rec[i]) == PX_SBFAST;
+		nsb += r_obj_prim(&fr->rec[i]) == PX_SBFAST;
 	if (!nsb) {
 		stats->seconds = now() - t0;
 		return 1;
 	}
 	/* the first camera and the first non-beam light, as px-raster */
 	px_object cam, light;
-	int have_cam = 0, have_light = 0;
-	for (int i = 0; i < fr->n && !(have_cam && have_light); i++) {
-		int prim = obj_prim(&fr->rec[i]);
-		if (prim == PX_CAMERA && !have_cam) {
-			if (!decode(fr, i, &cam, err))
-				return 0;
-			have_cam = 1;
-		} else if (prim == PX_LIGHT && !have_light) {
-			if (!decode(fr, i, &light, err))
-				return 0;
-			int t = light.light_type;
-			if (t == PX_LIGHT_FAR || t == PX_LIGHT_POINT || t == PX_LIGHT_SIMPLE_FAR || t == PX_LIGHT_SIMPLE_POINT)
-				have_light = 1;
-		}
-	}
-	if (!have_cam)
-		px_object_init(&cam, PX_CAMERA);
-	if (!have_light)
-		px_object_init(&light, PX_LIGHT);
+	if (!r_frame_view(fr, &cam, &light, err))
+		return 0;
 	r_camera c;
 	int up_fixed;
 	if (!r_camera_setup(&c, &cam, r->w, r->h, fr->frame, &up_fixed, err))
@@ -691,7 +657,7 @@ int px_terrain_frame(const px_terrain_opts *opt, px_render_state *st, px_defs *d
 	}
 	int n = 0, ok = 1;
 	for (int i = 0; i < fr->n && ok; i++) {
-		if (obj_prim(&fr->rec[i]) != PX_SBFAST)
+		if (r_obj_prim(&fr->rec[i]) != PX_SBFAST)
 			continue;
 		t_obj *ob = &obs[n++];
 		ok = prepare(st, defs, fr, i, &c, &l, noise, ob, err);
