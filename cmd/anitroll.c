@@ -95,9 +95,7 @@ int main(int argc, char **argv)
 	double t1 = seconds();
 	if (!c.quiet && isatty(2))
 		a.progress = progress;
-	px_writer *w = px_writer_open(stdout, "stdout", NULL, px_cmdline(), &err);
-	if (!w)
-		px_die_err(&err);
+	px_writer *w = px_cli_stdout(NULL);
 	if (!px_anim_run(&a, w, c.first, c.last, &err) || !px_writer_finish(w, &err))
 		px_die_err(&err);
 	px_writer_free(w);

@@ -141,8 +141,8 @@ int main(int argc, char **argv)
 			       px_reader_name(r), fr.frame);
 		if (!(ras = process(&c, f, ras, fr.frame, &err)))
 			px_die_err(&err);
-		if (!w && !(w = px_writer_open(stdout, "stdout", px_reader_header(r), px_cmdline(), &err)))
-			px_die_err(&err);
+		if (!w)
+			w = px_cli_stdout(px_reader_header(r));
 		if (!px_raster_write_frame(w, &fr, fr.n, ras, &err))
 			px_die_err(&err);
 		px_raster_free(ras);
@@ -151,8 +151,8 @@ int main(int argc, char **argv)
 	}
 	if (progress && w)
 		fputc('\n', stderr);
-	if (!w && !(w = px_writer_open(stdout, "stdout", px_reader_header(r), px_cmdline(), &err)))
-		px_die_err(&err);
+	if (!w)
+		w = px_cli_stdout(px_reader_header(r));
 	write_records(w, fr.pre, fr.npre, &err);
 	if (!px_writer_finish(w, &err))
 		px_die_err(&err);

@@ -207,8 +207,8 @@ int main(int argc, char **argv)
 			px_die_err(&err);
 		take_rasters(in, c.n, rs, &at);
 		combine(&c, in, rs, canvas, &fit);
-		if (!w && !(w = px_writer_open(stdout, "stdout", &hdr, px_cmdline(), &err)))
-			px_die_err(&err);
+		if (!w)
+			w = px_cli_stdout(&hdr);
 		if (!px_raster_write_frame(w, &in[0].cur, at, rs[0], &err))
 			px_die_err(&err);
 		for (int i = 0; i < c.n; i++) {
@@ -221,8 +221,8 @@ int main(int argc, char **argv)
 	}
 	if (progress && frames)
 		fputc('\n', stderr);
-	if (!w && !(w = px_writer_open(stdout, "stdout", &hdr, px_cmdline(), &err)))
-		px_die_err(&err);
+	if (!w)
+		w = px_cli_stdout(&hdr);
 	finish(w, &in[0].nxt);
 	if (c.verbose)
 		px_warn("%d frames from %d inputs in %.2f s CPU", frames, c.n,

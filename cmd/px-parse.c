@@ -64,9 +64,7 @@ int main(int argc, char **argv)
 	px_list_init(&s);
 	if (!px_list_load(&s, c.input, &err))
 		px_die_err(&err);
-	px_writer *w = px_writer_open(stdout, "stdout", NULL, px_cmdline(), &err);
-	if (!w)
-		px_die_err(&err);
+	px_writer *w = px_cli_stdout(NULL);
 	if (!px_list_emit(&s, w, c.first, c.last, &err) || !px_writer_finish(w, &err))
 		px_die_err(&err);
 	px_writer_free(w);

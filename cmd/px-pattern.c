@@ -218,9 +218,7 @@ int main(int argc, char **argv)
 	px_raster *r = px_raster_new(c.w, c.h, "R G B A Z", &err);
 	if (!r)
 		px_die_err(&err);
-	px_writer *w = px_writer_open(stdout, "stdout", NULL, px_cmdline(), &err);
-	if (!w)
-		px_die_err(&err);
+	px_writer *w = px_cli_stdout(NULL);
 	for (int f = 1; f <= c.frames; f++) {
 		fill(&c, f, r, &nz);
 		if (!px_write_frame_begin(w, f, &err) || !px_raster_write(w, r, &err) || !px_write_frame_end(w, &err))

@@ -126,26 +126,11 @@ static void list_shaders(void)
 	px_finish_stdout();
 }
 
-static void say(void *ctx, const char *msg)
-{
-	(void)ctx;
-	px_warn("%s", msg);
-}
-
 /* Progress on a terminal: frame and rows finished, overwritten in place. */
 static void progress(void *ctx, int frame, int rows_done, int rows)
 {
 	(void)ctx;
 	fprintf(stderr, "\r%s: frame %d: %d/%d rows%s", px_prog, frame, rows_done, rows, rows_done >= rows ? "\n" : "");
-}
-
-static px_writer *open_output(px_reader *rd)
-{
-	px_error err = { 0 };
-	px_writer *w = px_writer_open(stdout, "stdout", px_reader_header(rd), px_cmdline(), &err);
-	if (!w)
-		px_die_err(&err);
-	return w;
 }
 
 static void write_frame(px_writer *w, px_frame *fr, const px_raster *r, px_error *err)
@@ -185,7 +170,7 @@ int main(int argc, char **argv)
 	o.no_mipmap = c.no_mipmap;
 	o.beam_map = (int)c.beam_map;
 	o.threads = (int)c.threads;
-	o.warn = c.quiet ? NULL : say;
+	o.warn = c.quiet ? NULL : px_cli_warn_cb;
 	if (!c.quiet && isatty(2))
 		o.progress = progress;
 	o.state = &state;
@@ -207,14 +192,14 @@ int main(int argc, char **argv)
 			        s->culled, s->passed, s->polygons, s->pixels, s->shadowed, s->threads, s->seconds, s->textures);
 		}
 		if (!w)
-			w = open_output(rd);
+			w = px_cli_stdout(px_reader_header(rd));
 		write_frame(w, &fr, r, &err);
 		px_raster_free(r);
 	}
 	if (k < 0)
 		px_die_err(&err);
 	if (!w)
-		w = open_output(rd);
+		w = px_cli_stdout(px_reader_header(rd));
 	/* records after the last frame */
 	for (int i = 0; i < fr.npre; i++) {
 		if (px_defs_take(&defs, fr.pre[i].type, fr.pre[i].data, fr.pre[i].len, &err) < 0)

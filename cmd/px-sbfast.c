@@ -78,26 +78,11 @@ static void parse(int argc, char **argv, struct cmdline *c)
 		       c->w, c->h, ss, ss, 1L << 27);
 }
 
-static void say(void *ctx, const char *msg)
-{
-	(void)ctx;
-	px_warn("%s", msg);
-}
-
 /* Progress on a terminal: frame and columns finished, overwritten in place. */
 static void progress(void *ctx, int frame, int done, int cols)
 {
 	(void)ctx;
 	fprintf(stderr, "\r%s: frame %d: %d/%d columns%s", px_prog, frame, done, cols, done >= cols ? "\n" : "");
-}
-
-static px_writer *open_output(px_reader *rd)
-{
-	px_error err = { 0 };
-	px_writer *w = px_writer_open(stdout, "stdout", px_reader_header(rd), px_cmdline(), &err);
-	if (!w)
-		px_die_err(&err);
-	return w;
 }
 
 static void write_frame(px_writer *w, px_frame *fr, const px_raster *r, px_error *err)
@@ -129,7 +114,7 @@ int main(int argc, char **argv)
 	o.creep = c.creep;
 	o.no_coherence = c.no_coherence;
 	o.threads = (int)c.threads;
-	o.warn = c.quiet ? NULL : say;
+	o.warn = c.quiet ? NULL : px_cli_warn_cb;
 	if (!c.quiet && isatty(2))
 		o.progress = progress;
 	px_defs defs;
@@ -150,14 +135,14 @@ int main(int argc, char **argv)
 			        fr.frame, s.objects, s.rays, s.evals, s.rays ? (double)s.evals / s.rays : 0.0, s.hits,
 			        s.filled, s.pixels, s.coherent ? "on" : "off", s.threads, s.seconds);
 		if (!w)
-			w = open_output(rd);
+			w = px_cli_stdout(px_reader_header(rd));
 		write_frame(w, &fr, r, &err);
 		px_raster_free(r);
 	}
 	if (k < 0)
 		px_die_err(&err);
 	if (!w)
-		w = open_output(rd);
+		w = px_cli_stdout(px_reader_header(rd));
 	/* records after the last frame */
 	for (int i = 0; i < fr.npre; i++) {
 		if (px_defs_take(&defs, fr.pre[i].type, fr.pre[i].data, fr.pre[i].len, &err) < 0)

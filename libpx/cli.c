@@ -189,3 +189,18 @@ void px_finish_stdout(void)
 		px_die(PX_EXIT_IO, "stdout: write error: %s", strerror(errno));
 	}
 }
+
+px_writer *px_cli_stdout(const px_header *hdr)
+{
+	px_error err = { 0 };
+	px_writer *w = px_writer_open(stdout, "stdout", hdr, px_cmdline(), &err);
+	if (!w)
+		px_die_err(&err);
+	return w;
+}
+
+void px_cli_warn_cb(void *ctx, const char *msg)
+{
+	(void)ctx;
+	px_warn("%s", msg);
+}

@@ -12,6 +12,8 @@
  *   px_cli_frames(argc, argv, &i, &first, &last)  take "-f RANGE" at argv[i], or die
  *   px_parse_int/px_parse_double       whole-string numbers with range checks
  *   px_finish_stdout()                 flush stdout; report a write error (exit 2)
+ *   px_cli_stdout(hdr)                 the output stream on stdout (hdr: the input's header, or NULL), or die
+ *   px_cli_warn_cb(ctx, msg)           px_warn as a library warning callback (ctx unused)
  *
  * Exit statuses: 0 ok, 1 bad input or usage, 2 system or I/O failure,
  * 3 internal error. A closed downstream pipe (EPIPE) ends quietly with 0.
@@ -20,6 +22,7 @@
 #define PX_CLI_H
 
 #include "error.h"
+#include "stream.h"
 
 #define PX_VERSION "0.1.0"
 
@@ -39,5 +42,7 @@ void px_cli_frames(int argc, char **argv, int *i, int *first, int *last);
 int px_parse_int(const char *s, long lo, long hi, long *out);
 int px_parse_double(const char *s, double *out);
 void px_finish_stdout(void);
+px_writer *px_cli_stdout(const px_header *hdr);
+void px_cli_warn_cb(void *ctx, const char *msg);
 
 #endif
